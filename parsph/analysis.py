@@ -1,0 +1,80 @@
+"""Measurements on snapshots: surge front, free-surface elevation, reference data.
+
+Used by the validation scripts and the physics tests; all work on the arrays
+that :func:`parsph.io.read_snapshot` returns, so on any output file, written
+by any number of ranks.
+"""
+
+from __future__ import annotations
+
+import csv
+from pathlib import Path
+
+import numpy as np
+
+from .integrate import CellList
+from .kernels.clusters import cluster_labels
+from .particles import FLUID
+
+#: Reference data shipped with the package: Martin & Moyce (1952), Phil. Trans.
+#: R. Soc. A 244, 312-324, square-column surge front (the file's header names
+#: where the digitised values come from).
+REFERENCE_DIR = Path(__file__).resolve().parent / "data"
+
+
+def bulk_mask(pos: np.ndarray, radius: float) -> np.ndarray:
+    """True for particles in the largest group linked by chains of neighbours
+    closer than ``radius`` (the bulk); detached spray is False."""
+    n = len(pos)
+    if n == 0:
+        return np.zeros(0, dtype=bool)
+    pos = np.ascontiguousarray(pos, dtype=np.float64)
+    grid = CellList(pos, n, np.arange(n, dtype=np.int64), radius, (0.0, 0.0))
+    labels = cluster_labels(pos, n, *grid.args(), radius)
+    values, counts = np.unique(labels, return_counts=True)
+    return labels == values[np.argmax(counts)]
+
+
+def surge_front(snapshot: dict, radius: float) -> float:
+    """Largest x of the fluid attached to the bulk (see :func:`bulk_mask`)."""
+    fluid = snapshot["kind"] == FLUID
+    pos = snapshot["position"][fluid]
+    if len(pos) == 0:
+        return float("nan")
+    return float(pos[bulk_mask(pos, radius), 0].max())
+
+
+def read_reference(name: str = "martin_moyce_1952_n1_front.csv", directory=None) -> dict:
+    """Columns of a reference CSV (comment lines start with '#') as float arrays."""
+    path = Path(directory or REFERENCE_DIR) / name
+    with open(path) as fh:
+        rows = [line for line in fh if not line.startswith("#") and line.strip()]
+    reader = csv.DictReader(rows)
+    data = {k: [] for k in reader.fieldnames}
+    for row in reader:
+        for k, v in row.items():
+            data[k].append(float(v))
+    return {k: np.array(v) for k, v in data.items()}
+
+
+def front_errors(t: np.ndarray, x_front: np.ndarray, width: float, gravity: float,
+                 ref_T: np.ndarray, ref_Z: np.ndarray, shifts=np.linspace(-1.0, 1.0, 2001)):
+    """RMS error in Z = x / a of a simulated front against reference points.
+
+    The simulation is interpolated at the reference times T = t sqrt(g / a);
+    before t = 0 the front is at the column's foot, Z = 1. Returns
+    ``(raw_rms, best_shift, shifted_rms)``, the shift s in units of T being the
+    one that minimises the RMS of Z_sim(T - s) - Z_ref(T), i.e. s > 0 delays
+    the simulation (the experiment's gate took time to lift).
+    """
+    T = np.asarray(t) * np.sqrt(gravity / width)
+    Z = np.asarray(x_front) / width
+
+    def rms(shift):
+        zs = np.interp(ref_T - shift, T, Z, left=1.0)
+        return float(np.sqrt(np.mean((zs - ref_Z) ** 2)))
+
+    raw = rms(0.0)
+    errors = np.array([rms(s) for s in shifts])
+    k = int(np.argmin(errors))
+    return raw, float(shifts[k]), float(errors[k])

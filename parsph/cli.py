@@ -1,0 +1,93 @@
+"""Command line: ``parsph CASE.yaml [--set KEY=VALUE ...] [--output PATH]``."""
+
+from __future__ import annotations
+
+import argparse
+import sys
+
+from . import __version__
+from .config import CaseError, describe_schema, load_case
+
+EPILOG = """\
+examples:
+  parsph cases/dam_break.yaml
+  parsph cases/dam_break.yaml --set time.end=0.2 --set particles.dx=0.01 --output db.h5
+  mpirun -n 2 parsph cases/dam_break.yaml
+
+A case that cannot run (unknown key, wrong type, value out of range, impossible
+geometry, a fixed time step above the stable limit) is refused with one line
+naming the key, before any output is written; the exit status is then 2.
+`parsph --keys` lists every key with its default.
+"""
+
+
+def parser() -> argparse.ArgumentParser:
+    p = argparse.ArgumentParser(
+        prog="parsph", description="Weakly compressible SPH for free-surface water waves.",
+        epilog=EPILOG, formatter_class=argparse.RawDescriptionHelpFormatter)
+    p.add_argument("case", nargs="?", help="case file (YAML), e.g. cases/dam_break.yaml")
+    p.add_argument("--set", dest="overrides", action="append", default=[], metavar="KEY=VALUE",
+                   help="override a case key (dotted path, YAML value), e.g. --set time.dt=auto; "
+                        "may be repeated")
+    p.add_argument("--output", metavar="PATH",
+                   help="HDF5 output file (default: output.path, else <case name>.h5)")
+    p.add_argument("--check", action="store_true",
+                   help="validate the case and print the resolved configuration, run nothing")
+    p.add_argument("--keys", action="store_true", help="list every case key with its default")
+    p.add_argument("--version", action="version", version=f"parsph {__version__}")
+    return p
+
+
+def _fail(message: str) -> int:
+    print(f"parsph: error: {message}", file=sys.stderr)
+    return 2
+
+
+def main(argv=None) -> int:
+    args = parser().parse_args(argv)
+    if args.keys:
+        print(describe_schema())
+        return 0
+    if not args.case:
+        return _fail("a case file is required (see parsph --help)")
+    try:
+        case = load_case(args.case, args.overrides)
+    except CaseError as err:
+        return _fail(str(err))
+
+    from .simulation import Simulation, world
+    comm = world()
+    try:
+        sim = Simulation(case, comm=comm, output=args.output)
+    except CaseError as err:
+        if comm.Get_rank() == 0:
+            _fail(str(err))
+        return 2
+    if args.check:
+        if comm.Get_rank() == 0:
+            from .config import to_yaml
+            print(to_yaml(case), end="")
+            print(f"# h = {sim.par.h:g} m, c0 = {sim.par.c0:.4g} m/s, stable dt at start "
+                  f"{sim.initial_limit:.3g} s, {len(sim.fluid)} fluid and {len(sim.walls)} "
+                  f"wall particles")
+        return 0
+    try:
+        summary = sim.run()
+    except KeyboardInterrupt:
+        print("\nparsph: interrupted; snapshots written so far are complete", file=sys.stderr)
+        return 130
+    except Exception:
+        if comm.Get_size() > 1:
+            import traceback
+            traceback.print_exc()
+            sys.stderr.flush()
+            comm.Abort(1)
+        raise
+    if comm.Get_rank() == 0:
+        for line in summary.lines():
+            print(line)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

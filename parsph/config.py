@@ -1,0 +1,460 @@
+"""Case files: YAML validated into frozen dataclasses.
+
+Every key a case may hold is a field below, with its default, its unit and
+what values are allowed. Anything else is an error that names the dotted key
+(``physics.alpha``, ``walls[1].end``), the value given and what is allowed.
+Errors are :class:`CaseError` (a ``ValueError``) and are raised before any
+output is touched.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+import re
+import typing
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import yaml
+
+AUTO = "auto"
+
+
+class CaseError(ValueError):
+    """A case file or override that cannot be run; the message names the key."""
+
+
+# --------------------------------------------------------------------------- fields
+
+def _spec(default, kind, doc, **rules):
+    meta = {"kind": kind, "doc": doc, **rules}
+    if isinstance(default, (list, dict)):
+        return field(default_factory=lambda: default, metadata=meta)
+    if default is dataclasses.MISSING:
+        return field(metadata=meta)
+    return field(default=default, metadata=meta)
+
+
+def number(default=dataclasses.MISSING, doc="", *, gt=None, ge=None, lt=None, le=None,
+           auto=False, integer=False):
+    """A real number (or ``auto`` where allowed) with optional bounds."""
+    return _spec(default, "number", doc, gt=gt, ge=ge, lt=lt, le=le, auto=auto, integer=integer)
+
+
+def text(default=dataclasses.MISSING, doc="", *, choices=None):
+    return _spec(default, "text", doc, choices=choices)
+
+
+def flag(default, doc="", *, auto=False):
+    """true or false (YAML's yes/no/on/off included), or ``auto`` where allowed."""
+    return _spec(default, "flag", doc, auto=auto)
+
+
+def interval(default=dataclasses.MISSING, doc="", *, optional=False):
+    """An ordered pair [low, high] of reals, low < high (infinite ends allowed)."""
+    return _spec(default, "interval", doc, optional=optional)
+
+
+def point(default=dataclasses.MISSING, doc=""):
+    """A point [x, y] in metres."""
+    return _spec(default, "point", doc)
+
+
+def section(cls, doc=""):
+    return field(default_factory=cls, metadata={"kind": "section", "doc": doc, "cls": cls})
+
+
+def items(cls, doc="", *, min_items=0):
+    """A list of mappings, each validated as ``cls``."""
+    return field(default_factory=list,
+                 metadata={"kind": "items", "doc": doc, "cls": cls, "min_items": min_items})
+
+
+# --------------------------------------------------------------------------- schema
+
+@dataclass(frozen=True)
+class TimeConfig:
+    end: float = number(1.0, "simulated end time, s", gt=0.0)
+    dt: typing.Union[float, str] = number(
+        AUTO, "time step, s, or 'auto' for the stable step taken each step", gt=0.0, auto=True)
+    cfl: float = number(0.25, "Courant number of the acoustic-viscous limit dt <= cfl h / (c + h mu)",
+                        gt=0.0, le=1.0)
+    force_factor: float = number(0.25, "factor of the force limit dt <= force_factor sqrt(h / |a|)",
+                                 gt=0.0, le=1.0)
+
+
+@dataclass(frozen=True)
+class ParticleConfig:
+    dx: float = number(dataclasses.MISSING, "initial fluid particle spacing, m", gt=0.0)
+    h_factor: float = number(1.3, "smoothing length h = h_factor dx", ge=0.5, le=3.0)
+    skin: float = number(0.3, "Verlet-list skin in units of h (lists are rebuilt when a particle "
+                         "has moved half of it); 0 rebuilds them at every evaluation", ge=0.0,
+                         le=2.0)
+
+
+@dataclass(frozen=True)
+class PhysicsConfig:
+    gravity: float = number(9.81, "gravitational acceleration, m/s^2, acting along -y", ge=0.0)
+    rho0: float = number(1000.0, "reference density, kg/m^3", gt=0.0)
+    gamma: float = number(7.0, "Tait exponent", gt=1.0)
+    sound_speed_factor: float = number(
+        10.0, "c0 = sound_speed_factor sqrt(2 g depth)", gt=0.0)
+    depth: typing.Union[float, str] = number(
+        AUTO, "water depth in c0 and D, m; 'auto' = height of the water's top above the lowest wall",
+        gt=0.0, auto=True)
+    alpha: float = number(0.01, "Monaghan artificial viscosity, linear term", ge=0.0)
+    beta: float = number(0.0, "Monaghan artificial viscosity, quadratic term", ge=0.0)
+
+
+@dataclass(frozen=True)
+class BoundaryConfig:
+    spacing: typing.Union[float, str] = number(
+        AUTO, "wall-particle spacing, m; 'auto' = dx / 2", gt=0.0, auto=True)
+    r0: typing.Union[float, str] = number(
+        AUTO, "Lennard-Jones cut-off, m; 'auto' = the wall-particle spacing", gt=0.0, auto=True)
+    strength: typing.Union[float, str] = number(
+        AUTO, "Lennard-Jones D, m^2/s^2; 'auto' = 2 g depth (the paper's D ~ v^2)",
+        gt=0.0, auto=True)
+    p1: float = number(4.0, "Lennard-Jones repulsive exponent", gt=0.0)
+    p2: float = number(2.0, "Lennard-Jones attractive exponent (p2 < p1)", gt=0.0)
+
+
+@dataclass(frozen=True)
+class WallConfig:
+    start: tuple = point(doc="first end of the wall, [x, y] m")
+    end: tuple = point(doc="second end of the wall, [x, y] m")
+    name: str = text("", "label for messages and output")
+
+
+@dataclass(frozen=True)
+class FluidBlockConfig:
+    x: tuple = interval(doc="[x_min, x_max] of the water block, m")
+    y: tuple = interval(doc="[y_min, y_max] of the water block, m")
+    name: str = text("", "label for messages")
+
+
+@dataclass(frozen=True)
+class DomainConfig:
+    x: typing.Optional[tuple] = interval(
+        None, "[x_min, x_max], m; fluid leaving it is removed; default: walls and water plus 2h",
+        optional=True)
+    y: typing.Optional[tuple] = interval(
+        None, "[y_min, y_max], m; default: from 2h below the lowest wall, open above",
+        optional=True)
+
+
+@dataclass(frozen=True)
+class OutputConfig:
+    interval: float = number(0.01, "simulated time between snapshots, s", gt=0.0)
+    path: str = text("", "HDF5 output file; default: <case name>.h5 in the working directory")
+    progress: typing.Union[bool, str] = flag(
+        AUTO, "progress line on the terminal: true, false or 'auto' (when stderr is a terminal)",
+        auto=True)
+
+
+@dataclass(frozen=True)
+class CaseConfig:
+    name: str = text("case", "case name")
+    time: TimeConfig = section(TimeConfig)
+    particles: ParticleConfig = section(ParticleConfig)
+    physics: PhysicsConfig = section(PhysicsConfig)
+    boundary: BoundaryConfig = section(BoundaryConfig)
+    walls: list = items(WallConfig, "straight walls of boundary particles")
+    fluid: list = items(FluidBlockConfig, "rectangular blocks of water", min_items=1)
+    domain: DomainConfig = section(DomainConfig)
+    output: OutputConfig = section(OutputConfig)
+
+
+# --------------------------------------------------------------------------- parsing
+
+def _show(value):
+    return yaml.safe_dump(value, default_flow_style=True, width=1000).strip().removesuffix("...").strip()
+
+
+_DECIMAL = re.compile(r"^[+-]?(\d+\.?\d*|\.\d+)([eE][+-]?\d+)?$")
+
+
+def _real(value, where):
+    if isinstance(value, str) and _DECIMAL.match(value.strip()):
+        value = float(value)
+    if isinstance(value, bool) or not isinstance(value, (int, float)):
+        raise CaseError(f"{where} = {_show(value)}: expected a number")
+    return float(value)
+
+
+def _parse_number(meta, value, where):
+    if meta["auto"] and value == AUTO:
+        return AUTO
+    if isinstance(value, str) and _DECIMAL.match(value.strip()):
+        value = float(value)  # YAML 1.1 reads 1e-4 (no dot) as text
+    if isinstance(value, str) or isinstance(value, bool) or not isinstance(value, (int, float)):
+        allowed = "a number or 'auto'" if meta["auto"] else "a number"
+        raise CaseError(f"{where} = {_show(value)}: expected {allowed}")
+    v = float(value)
+    if math.isnan(v):
+        raise CaseError(f"{where} = nan: expected a number")
+    if meta["integer"]:
+        if v != int(v):
+            raise CaseError(f"{where} = {_show(value)}: expected a whole number")
+        v = int(v)
+    for key, ok, words in (("gt", lambda b: v > b, "> "), ("ge", lambda b: v >= b, ">= "),
+                           ("lt", lambda b: v < b, "< "), ("le", lambda b: v <= b, "<= ")):
+        bound = meta[key]
+        if bound is not None and not ok(bound):
+            raise CaseError(f"{where} = {_show(value)}: must be {words}{bound:g}"
+                            + (" or 'auto'" if meta["auto"] else ""))
+    if math.isinf(v):
+        raise CaseError(f"{where} = {_show(value)}: must be finite")
+    return v
+
+
+def _parse_field(meta, value, where):
+    kind = meta["kind"]
+    if kind == "number":
+        return _parse_number(meta, value, where)
+    if kind == "text":
+        if not isinstance(value, str):
+            raise CaseError(f"{where} = {_show(value)}: expected text")
+        if meta["choices"] and value not in meta["choices"]:
+            raise CaseError(f"{where} = {_show(value)}: allowed values are "
+                            + ", ".join(repr(c) for c in meta["choices"]))
+        return value
+    if kind == "flag":
+        if meta["auto"] and value == AUTO:
+            return AUTO
+        if not isinstance(value, bool):
+            allowed = "true, false or 'auto'" if meta["auto"] else "true or false"
+            raise CaseError(f"{where} = {_show(value)}: expected {allowed}")
+        return value
+    if kind in ("interval", "point"):
+        if value is None and meta.get("optional"):
+            return None
+        if not isinstance(value, (list, tuple)) or len(value) != 2:
+            shape = "[low, high]" if kind == "interval" else "[x, y]"
+            raise CaseError(f"{where} = {_show(value)}: expected a pair {shape}")
+        a = _real(value[0], f"{where}[0]")
+        b = _real(value[1], f"{where}[1]")
+        if kind == "point" and not (math.isfinite(a) and math.isfinite(b)):
+            raise CaseError(f"{where} = {_show(value)}: coordinates must be finite")
+        if kind == "interval" and not a < b:
+            raise CaseError(f"{where} = {_show(value)}: expected [low, high] with low < high")
+        return (a, b)
+    if kind == "section":
+        return _build(meta["cls"], value, where)
+    if kind == "items":
+        if not isinstance(value, list):
+            raise CaseError(f"{where} = {_show(value)}: expected a list")
+        if len(value) < meta["min_items"]:
+            raise CaseError(f"{where}: needs at least {meta['min_items']} entry")
+        return [_build(meta["cls"], v, f"{where}[{k}]") for k, v in enumerate(value)]
+    raise AssertionError(kind)
+
+
+def _build(cls, data, where):
+    if data is None:
+        data = {}
+    if not isinstance(data, dict):
+        raise CaseError(f"{where or 'case'} = {_show(data)}: expected a mapping of keys")
+    fields = {f.name: f for f in dataclasses.fields(cls)}
+    for key in data:
+        if key not in fields:
+            path = f"{where}.{key}" if where else str(key)
+            raise CaseError(f"{path}: unknown key; allowed keys here: {', '.join(fields)}")
+    values = {}
+    for name, f in fields.items():
+        path = f"{where}.{name}" if where else name
+        if name in data:
+            values[name] = _parse_field(f.metadata, data[name], path)
+        elif f.default is dataclasses.MISSING and f.default_factory is dataclasses.MISSING:
+            raise CaseError(f"{path}: required key is missing ({f.metadata['doc']})")
+        elif f.metadata["kind"] == "section":
+            values[name] = _build(f.metadata["cls"], {}, path)
+        elif f.metadata["kind"] == "items" and f.metadata["min_items"]:
+            raise CaseError(f"{path}: required key is missing ({f.metadata['doc']})")
+    return cls(**values)
+
+
+def apply_override(data: dict, assignment: str) -> None:
+    """Apply ``KEY=VALUE`` (dotted key, YAML value) to the raw case mapping."""
+    if "=" not in assignment:
+        raise CaseError(f"--set {assignment}: expected KEY=VALUE, e.g. --set time.dt=auto")
+    key, raw = assignment.split("=", 1)
+    key = key.strip()
+    try:
+        value = yaml.safe_load(raw) if raw.strip() else None
+    except yaml.YAMLError as err:
+        raise CaseError(f"--set {key}: value {raw!r} is not valid YAML ({err.problem})") from None
+    parts = key.split(".")
+    if not key or any(not p for p in parts):
+        raise CaseError(f"--set {assignment}: empty key")
+    node = data
+    for depth, part in enumerate(parts[:-1]):
+        here = ".".join(parts[: depth + 1])
+        if isinstance(node, list):
+            if not part.isdigit() or int(part) >= len(node):
+                raise CaseError(f"--set {key}: {here} is not an entry of the list")
+            node = node[int(part)]
+        else:
+            nxt = node.setdefault(part, {})
+            if nxt is None:
+                nxt = node[part] = {}
+            if not isinstance(nxt, (dict, list)):
+                raise CaseError(f"--set {key}: {here} is a value, not a section")
+            node = nxt
+    last = parts[-1]
+    if isinstance(node, list):
+        if not last.isdigit() or int(last) >= len(node):
+            raise CaseError(f"--set {key}: {key} is not an entry of the list")
+        node[int(last)] = value
+    else:
+        node[last] = value
+
+
+def load_raw(path) -> dict:
+    """Read a case file into a mapping; unreadable or malformed files are CaseErrors."""
+    path = Path(path)
+    try:
+        source = path.read_text()
+    except OSError as err:
+        raise CaseError(f"{path}: cannot read the case file ({err.strerror})") from None
+    try:
+        data = yaml.safe_load(source)
+    except yaml.YAMLError as err:
+        mark = getattr(err, "problem_mark", None)
+        at = f" at line {mark.line + 1}" if mark is not None else ""
+        raise CaseError(f"{path}: not valid YAML{at} ({getattr(err, 'problem', err)})") from None
+    if data is None:
+        data = {}
+    if not isinstance(data, dict):
+        raise CaseError(f"{path}: a case file is a mapping of keys, got {_show(data)}")
+    return data
+
+
+def parse_case(data: dict) -> CaseConfig:
+    """Validate a raw mapping into a :class:`CaseConfig` (types, ranges, geometry)."""
+    case = _build(CaseConfig, data, "")
+    check_geometry(case)
+    return case
+
+
+def load_case(path, overrides=()) -> CaseConfig:
+    data = load_raw(path)
+    for assignment in overrides:
+        apply_override(data, assignment)
+    return parse_case(data)
+
+
+def to_dict(case) -> dict:
+    """The resolved case as plain data (defaults filled in), for the output file."""
+    def plain(v):
+        if dataclasses.is_dataclass(v):
+            return {f.name: plain(getattr(v, f.name)) for f in dataclasses.fields(v)}
+        if isinstance(v, (list, tuple)):
+            return [plain(x) for x in v]
+        return v
+    return plain(case)
+
+
+def to_yaml(case) -> str:
+    return yaml.safe_dump(to_dict(case), sort_keys=False)
+
+
+# --------------------------------------------------------------------------- geometry
+
+def _segment_crosses_box(p, q, box_x, box_y):
+    """True when segment p-q passes through the open interior of the box
+    (Liang-Barsky clipping against the box shrunk by a relative epsilon)."""
+    eps = 1e-9 * max(box_x[1] - box_x[0], box_y[1] - box_y[0])
+    lo_x, hi_x = box_x[0] + eps, box_x[1] - eps
+    lo_y, hi_y = box_y[0] + eps, box_y[1] - eps
+    t0, t1 = 0.0, 1.0
+    dx, dy = q[0] - p[0], q[1] - p[1]
+    for d, lo, hi, s in ((dx, lo_x, hi_x, p[0]), (dy, lo_y, hi_y, p[1])):
+        if d == 0.0:
+            if s <= lo or s >= hi:
+                return False
+            continue
+        a, b = (lo - s) / d, (hi - s) / d
+        if a > b:
+            a, b = b, a
+        t0, t1 = max(t0, a), min(t1, b)
+        if t0 >= t1:
+            return False
+    return True
+
+
+def _label(kind, index, item):
+    return f"{kind}[{index}]" + (f" ({item.name})" if item.name else "")
+
+
+def check_geometry(case: CaseConfig) -> None:
+    """Refuse scenes that cannot be built: dx larger than the water, water outside
+    or across the walls, walls shorter than their particle spacing."""
+    if case.boundary.p1 <= case.boundary.p2:
+        raise CaseError(f"boundary.p1 = {case.boundary.p1:g}: must be > boundary.p2 = "
+                        f"{case.boundary.p2:g} (repulsion must win at short range)")
+    dx = case.particles.dx
+    spacing = dx / 2 if case.boundary.spacing == AUTO else case.boundary.spacing
+    if spacing > dx:
+        raise CaseError(f"boundary.spacing = {spacing:g}: must be <= particles.dx = {dx:g}, "
+                        "or the water leaks between wall particles")
+    for k, block in enumerate(case.fluid):
+        for axis in ("x", "y"):
+            lo, hi = getattr(block, axis)
+            if not (math.isfinite(lo) and math.isfinite(hi)):
+                raise CaseError(f"fluid[{k}].{axis} = [{lo:g}, {hi:g}]: must be finite")
+            if hi - lo < dx:
+                raise CaseError(f"particles.dx = {dx:g}: larger than {_label('fluid', k, block)}, "
+                                f"whose {axis} extent is {hi - lo:g} m; use dx <= {hi - lo:g}")
+    for k, wall in enumerate(case.walls):
+        length = math.dist(wall.start, wall.end)
+        if length < spacing:
+            raise CaseError(f"walls[{k}].end = {list(wall.end)}: wall is {length:g} m long, "
+                            f"shorter than the wall-particle spacing {spacing:g} m")
+    if case.walls:
+        wx = (min(min(w.start[0], w.end[0]) for w in case.walls),
+              max(max(w.start[0], w.end[0]) for w in case.walls))
+        wy_min = min(min(w.start[1], w.end[1]) for w in case.walls)
+        for k, block in enumerate(case.fluid):
+            if block.x[0] < wx[0] or block.x[1] > wx[1] or block.y[0] < wy_min:
+                raise CaseError(
+                    f"fluid[{k}] = x {list(block.x)}, y {list(block.y)}: water outside the walls, "
+                    f"which span x [{wx[0]:g}, {wx[1]:g}] and start at y = {wy_min:g}")
+            for j, wall in enumerate(case.walls):
+                if _segment_crosses_box(wall.start, wall.end, block.x, block.y):
+                    raise CaseError(f"{_label('fluid', k, block)}: water on both sides of "
+                                    f"{_label('walls', j, wall)} from {list(wall.start)} "
+                                    f"to {list(wall.end)}")
+    dom = case.domain
+    for k, block in enumerate(case.fluid):
+        for axis in ("x", "y"):
+            rng = getattr(dom, axis)
+            lo, hi = getattr(block, axis)
+            if rng is not None and (lo < rng[0] or hi > rng[1]):
+                raise CaseError(f"domain.{axis} = [{rng[0]:g}, {rng[1]:g}]: does not contain "
+                                f"{_label('fluid', k, block)} ({axis} from {lo:g} to {hi:g})")
+
+
+def describe_schema() -> str:
+    """All keys with their defaults and meaning, for ``parsph --keys``."""
+    lines = []
+
+    def walk(cls, prefix):
+        for f in dataclasses.fields(cls):
+            meta = f.metadata
+            key = f"{prefix}{f.name}"
+            if meta["kind"] == "section":
+                walk(meta["cls"], key + ".")
+            elif meta["kind"] == "items":
+                lines.append(f"{key}: list of entries ({meta['doc']}), each with:")
+                walk(meta["cls"], key + "[i].")
+            else:
+                if f.default is not dataclasses.MISSING:
+                    default = _show(f.default)
+                else:
+                    default = "(required)"
+                lines.append(f"  {key} = {default}    {meta['doc']}")
+
+    walk(CaseConfig, "")
+    return "\n".join(lines)

@@ -1,0 +1,215 @@
+"""Rate evaluation, stable time step and the predictor-corrector sequence.
+
+The per-particle arithmetic is in :mod:`parsph.kernels`; this module decides
+what to call and in which order. One step (Monaghan 1989):
+
+    rates at t^n            -> dt (stable limit, reduced over all ranks)
+    predict to t^n + dt/2   -> refresh halo -> rates at the half step
+    correct to t^n + dt
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from .kernels import cells, eos, neighbours, rates, stepping, walls as wall_kernels
+from .particles import ParticleSet
+from .scene import Parameters
+
+
+class CellList:
+    """A cell list over the first ``n`` entries of a position array, on the
+    run's fixed lattice of cells anchored at ``origin``."""
+
+    def __init__(self, pos: np.ndarray, n: int, ids: np.ndarray, cell_size: float, origin):
+        self.ox, self.oy = origin
+        self.inv_cell = 1.0 / cell_size
+        self.kx0, self.ky0, self.nx, self.ny = cells.grid_shape(pos, n, self.ox, self.oy,
+                                                               self.inv_cell)
+        self.start, self.items = cells.build_cells(pos, n, ids, self.ox, self.oy, self.inv_cell,
+                                                   self.kx0, self.ky0, self.nx, self.ny)
+
+    def args(self):
+        """Arguments in the order every neighbour kernel takes them."""
+        return (self.start, self.items, self.ox, self.oy, self.inv_cell,
+                self.kx0, self.ky0, self.nx, self.ny)
+
+
+class VerletList:
+    """Neighbours of the owned particles of ``query`` among all ``source`` entries,
+    within ``radius + skin``; rebuilt only when some particle has moved more than
+    half the skin since the last build, or the particle arrays were rearranged.
+    """
+
+    def __init__(self, radius: float, skin: float, same_set: bool, origin, cell_size: float):
+        self.radius = radius
+        self.cell_size = max(cell_size, radius + skin)
+        self.skin = skin
+        self.same_set = same_set
+        self.origin = origin
+        self.count = np.zeros(0, dtype=np.int64)
+        self.table = np.zeros((0, 16), dtype=np.int64)
+        self.key = None
+        self.pos_query = self.pos_source = None
+        self.builds = 0
+
+    def stale(self, query: ParticleSet, source: ParticleSet, source_moves: bool) -> bool:
+        if self.key != (query.layout, source.layout, query.n_owned, len(source)):
+            return True
+        limit = (0.5 * self.skin) ** 2
+        if neighbours.max_displacement2(query.pos, self.pos_query, query.n_owned) > limit:
+            return True
+        if self.same_set:  # owned entries were checked as queries; halo copies here
+            n = query.n_owned
+            return neighbours.max_displacement2(source.pos[n:], self.pos_source[n:],
+                                                len(source) - n) > limit
+        return source_moves and neighbours.max_displacement2(
+            source.pos, self.pos_source, len(source)) > limit
+
+    def build(self, query: ParticleSet, source: ParticleSet) -> None:
+        reach = self.radius + self.skin
+        grid = CellList(source.pos, len(source), source.ids, self.cell_size, self.origin)
+        n = query.n_owned
+        if len(self.count) != n:
+            self.count = np.zeros(n, dtype=np.int64)
+        while True:
+            if self.table.shape[0] != n:
+                self.table = np.empty((n, self.table.shape[1]), dtype=np.int64)
+            neighbours.build_lists(query.pos, n, query.ids, source.pos, source.ids, *grid.args(),
+                                   reach, self.same_set, self.count, self.table)
+            longest = int(self.count.max(initial=0))
+            if longest <= self.table.shape[1]:
+                break
+            self.table = np.empty((n, longest + 8), dtype=np.int64)
+        self.key = (query.layout, source.layout, query.n_owned, len(source))
+        self.pos_query = query.pos[:n].copy()
+        self.pos_source = source.pos.copy()
+        self.builds += 1
+
+    def update(self, query: ParticleSet, source: ParticleSet, source_moves: bool = True) -> None:
+        if self.key is None or self.stale(query, source, source_moves):
+            self.build(query, source)
+
+
+class Rates:
+    """Evaluates d rho/dt and dv/dt of the owned fluid particles.
+
+    Walls that do not move are never re-checked for displacement, and a scene
+    without walls never calls the wall kernel.
+    """
+
+    def __init__(self, par: Parameters, walls: ParticleSet, skin: float, origin,
+                 walls_move: bool = False):
+        self.par = par
+        self.gravity = (0.0, -par.gravity)
+        self.walls = walls
+        self.walls_move = walls_move
+        self.fluid_list = VerletList(par.support, skin, True, origin, par.support)
+        # wall cells as large as the fluid's: the short Lennard-Jones reach on
+        # its own would make a fine grid of mostly empty cells along long walls
+        self.wall_list = (VerletList(par.r0, skin, False, origin, par.support + skin)
+                          if len(walls) else None)
+        self.pressure = np.empty(0)
+        self.sound_speed = np.empty(0)
+        self.p_over_rho2 = np.empty(0)
+        self.drho_dt = np.empty(0)
+        self.acc = np.empty((0, 2))
+        self.mu_max = np.empty(0)
+
+    def _buffers(self, n_all: int, n_owned: int) -> None:
+        if len(self.pressure) != n_all:
+            self.pressure = np.empty(n_all)
+            self.sound_speed = np.empty(n_all)
+            self.p_over_rho2 = np.empty(n_all)
+        if len(self.drho_dt) != n_owned:
+            self.drho_dt = np.empty(n_owned)
+            self.acc = np.empty((n_owned, 2))
+            self.mu_max = np.empty(n_owned)
+
+    def evaluate(self, fluid: ParticleSet) -> None:
+        """Fill ``drho_dt``, ``acc`` and ``mu_max`` for ``fluid``'s owned particles;
+        the halo copies (if any) must be fresh."""
+        par = self.par
+        n_all, n_owned = len(fluid), fluid.n_owned
+        self._buffers(n_all, n_owned)
+        eos.pressure_and_sound_speed(fluid.rho, n_all, par.rho0, par.c0, par.gamma,
+                                     self.pressure, self.sound_speed, self.p_over_rho2)
+        fl = self.fluid_list
+        fl.update(fluid, fluid)
+        rates.fluid_rates(n_owned, fluid.pos, fluid.vel, fluid.rho, self.p_over_rho2,
+                          self.sound_speed, fluid.mass, fl.count, fl.table,
+                          par.h, par.alpha, par.beta, par.with_viscosity,
+                          self.gravity[0], self.gravity[1],
+                          self.drho_dt, self.acc, self.mu_max)
+        if self.wall_list is not None:
+            wl = self.wall_list
+            wl.update(fluid, self.walls, self.walls_move)
+            wall_kernels.wall_forces(n_owned, fluid.pos, self.walls.pos, wl.count,
+                                     wl.table, par.strength, par.r0, par.p1, par.p2,
+                                     self.acc)
+
+    def wall_potential(self, fluid: ParticleSet) -> float:
+        """Lennard-Jones potential energy of the owned fluid particles, J."""
+        if self.wall_list is None or fluid.n_owned == 0:
+            return 0.0
+        par, wl = self.par, self.wall_list
+        wl.update(fluid, self.walls, self.walls_move)
+        u = wall_kernels.wall_potential(fluid.n_owned, fluid.pos, self.walls.pos, wl.count,
+                                        wl.table, par.strength, par.r0, par.p1, par.p2)
+        return float(np.dot(u, fluid.mass[: fluid.n_owned]))
+
+
+def stable_dt(par: Parameters, r: Rates, n_owned: int, cfl: float, force_factor: float) -> float:
+    """Local stable step (Monaghan & Kos 1999):
+
+        dt = min( cfl min_i h / (c_i + max_j |h v_ij . r_ij / (r_ij^2 + 0.01 h^2)|),
+                  force_factor min_i sqrt(h / |a_i|) )
+
+    ``inf`` when this rank owns no fluid (the global minimum is taken by the caller).
+    """
+    if n_owned == 0:
+        return math.inf
+    return stepping.stable_dt(n_owned, par.h, r.acc, r.sound_speed, r.mu_max, cfl, force_factor)
+
+
+def initial_dt_limit(par: Parameters, max_density: float, cfl: float, force_factor: float) -> float:
+    """Stable step of the initial state, fluid at rest: the acoustic limit at the
+    highest initial sound speed and the force limit of gravity."""
+    c_max = par.c0 * (max_density / par.rho0) ** (0.5 * (par.gamma - 1.0))
+    limit = cfl * par.h / c_max
+    if par.gravity > 0.0:
+        limit = min(limit, force_factor * math.sqrt(par.h / par.gravity))
+    return limit
+
+
+class PredictorCorrector:
+    """Advances the owned fluid particles by one step of length dt.
+
+    ``refresh_halo(fluid)`` is called whenever owned values have changed and
+    the rates are about to read neighbours' values.
+    """
+
+    def __init__(self, rates_: Rates, refresh_halo):
+        self.rates = rates_
+        self.refresh_halo = refresh_halo
+
+    def start_step(self, fluid: ParticleSet) -> None:
+        """Rates at t^n (they also set the step length)."""
+        self.refresh_halo(fluid)
+        self.rates.evaluate(fluid)
+
+    def finish_step(self, fluid: ParticleSet, dt: float) -> None:
+        """Predict, re-evaluate at the half step, correct."""
+        n = fluid.n_owned
+        r = self.rates
+        pos0 = fluid.pos[:n].copy()
+        vel0 = fluid.vel[:n].copy()
+        rho0 = fluid.rho[:n].copy()
+        stepping.predict(n, 0.5 * dt, pos0, vel0, rho0, r.acc, r.drho_dt,
+                         fluid.pos, fluid.vel, fluid.rho)
+        self.refresh_halo(fluid)
+        r.evaluate(fluid)
+        stepping.correct(n, dt, pos0, vel0, rho0, r.acc, r.drho_dt,
+                         fluid.pos, fluid.vel, fluid.rho)

@@ -1,0 +1,19 @@
+"""Numba kernels: plain functions on arrays and scalars.
+
+Nothing in this package knows about configuration, MPI or HDF5. numba is
+imported here and only here (through :data:`jit`), so compile options live in
+one place.
+"""
+
+import numba
+
+#: The one decorator every kernel uses. ``cache=True`` keeps compiled code in
+#: ``__pycache__`` between runs; ``error_model="numpy"`` lets divisions skip
+#: the Python zero-division check in hot loops.
+jit = numba.njit(cache=True, error_model="numpy", fastmath=False)
+
+#: The same for the per-particle loops, which are parallel over owned
+#: particles (each iteration writes only its own particle: gathers).
+jit_parallel = numba.njit(cache=True, error_model="numpy", fastmath=False, parallel=True)
+
+prange = numba.prange

@@ -1,0 +1,58 @@
+"""Verlet neighbour lists, built through the cell list and kept for several steps.
+
+A list holds, for each query particle, every source particle within
+``radius = interaction radius + skin`` at build time. While no particle has
+moved more than half the skin since then, every pair now closer than the
+interaction radius is still in the list, so the list can be reused; the rate
+kernels skip listed pairs that are further apart than the interaction radius.
+
+Rows are stored in a fixed-width table ``table[i, :count[i]]``. The sources
+of a row come in cell order, and by global id within a cell (see
+:mod:`parsph.kernels.cells`), so the order of every sum over neighbours is a
+function of the particles' positions at build time only.
+"""
+
+from . import jit, jit_parallel, prange
+from .cells import cell_range
+
+
+@jit_parallel
+def build_lists(pos_q, n_q, ids_q, pos_s, ids_s, cell_start, cell_items,
+                ox, oy, inv_cell, kx0, ky0, nx, ny, radius, skip_same_id, count, table):
+    """Fill ``count[:n_q]`` and ``table[:n_q]`` with the sources (indices into
+    ``pos_s``) within ``radius`` of each query particle; with ``skip_same_id`` a
+    particle is not its own neighbour. ``count[i]`` is the true number found:
+    where it exceeds the table's width the row was cut, and the caller must
+    build again with a wider table."""
+    r2max = radius * radius
+    width = table.shape[1]
+    for i in prange(n_q):
+        xi = pos_q[i, 0]
+        yi = pos_q[i, 1]
+        own = ids_q[i]
+        k = 0
+        xlo, xhi = cell_range(xi, ox, inv_cell, kx0, nx)
+        ylo, yhi = cell_range(yi, oy, inv_cell, ky0, ny)
+        for cy in range(ylo, yhi):
+            for a in range(cell_start[cy * nx + xlo], cell_start[cy * nx + xhi]):
+                j = cell_items[a]
+                dx = xi - pos_s[j, 0]
+                dy = yi - pos_s[j, 1]
+                if dx * dx + dy * dy < r2max and not (skip_same_id and ids_s[j] == own):
+                    if k < width:
+                        table[i, k] = j
+                    k += 1
+        count[i] = k
+
+
+@jit
+def max_displacement2(pos, pos_ref, n):
+    """Largest squared displacement of ``pos[:n]`` from ``pos_ref[:n]``."""
+    m = 0.0
+    for i in range(n):
+        dx = pos[i, 0] - pos_ref[i, 0]
+        dy = pos[i, 1] - pos_ref[i, 1]
+        d2 = dx * dx + dy * dy
+        if d2 > m:
+            m = d2
+    return m

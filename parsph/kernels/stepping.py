@@ -1,0 +1,58 @@
+"""Per-particle updates of the predictor-corrector scheme (Monaghan 1989).
+
+For every state variable phi (density, velocity, position) with rate F:
+
+    predictor  phi^(n+1/2) = phi^n + dt/2 F(phi^n)          (positions use v^n)
+    corrector  phi^(n+1/2) = phi^n + dt/2 F(phi^(n+1/2))    (positions use the
+                                                              corrected v^(n+1/2))
+    final      phi^(n+1)   = 2 phi^(n+1/2) - phi^n = phi^n + dt F(phi^(n+1/2))
+
+which is second order in time. The stage sequencing lives in
+``parsph.integrate``; these kernels only update owned particles.
+"""
+
+import math
+
+from . import jit, jit_parallel, prange
+
+
+@jit_parallel
+def predict(n_owned, half_dt, pos0, vel0, rho0, acc, drho_dt, pos, vel, rho):
+    """Half step from the state at t^n with the rates at t^n."""
+    for i in prange(n_owned):
+        pos[i, 0] = pos0[i, 0] + half_dt * vel0[i, 0]
+        pos[i, 1] = pos0[i, 1] + half_dt * vel0[i, 1]
+        vel[i, 0] = vel0[i, 0] + half_dt * acc[i, 0]
+        vel[i, 1] = vel0[i, 1] + half_dt * acc[i, 1]
+        rho[i] = rho0[i] + half_dt * drho_dt[i]
+
+
+@jit_parallel
+def correct(n_owned, dt, pos0, vel0, rho0, acc, drho_dt, pos, vel, rho):
+    """Full step from t^n with the rates at the half step:
+    v^(n+1) = v^n + dt a^(n+1/2), r^(n+1) = r^n + dt (v^n + dt/2 a^(n+1/2))."""
+    half_dt = 0.5 * dt
+    for i in prange(n_owned):
+        vhx = vel0[i, 0] + half_dt * acc[i, 0]
+        vhy = vel0[i, 1] + half_dt * acc[i, 1]
+        pos[i, 0] = pos0[i, 0] + dt * vhx
+        pos[i, 1] = pos0[i, 1] + dt * vhy
+        vel[i, 0] = vel0[i, 0] + dt * acc[i, 0]
+        vel[i, 1] = vel0[i, 1] + dt * acc[i, 1]
+        rho[i] = rho0[i] + dt * drho_dt[i]
+
+
+@jit
+def stable_dt(n_owned, h, acc, sound_speed, mu_max, cfl, force_factor):
+    """min over owned i of cfl h / (c_i + mu_max_i) and force_factor sqrt(h / |a_i|)."""
+    dt = math.inf
+    for i in range(n_owned):
+        dt_cv = cfl * h / (sound_speed[i] + mu_max[i])
+        if dt_cv < dt:
+            dt = dt_cv
+        a2 = acc[i, 0] * acc[i, 0] + acc[i, 1] * acc[i, 1]
+        if a2 > 0.0:
+            dt_f = force_factor * math.sqrt(h / math.sqrt(a2))
+            if dt_f < dt:
+                dt = dt_f
+    return dt

@@ -1,0 +1,51 @@
+"""Particle arrays.
+
+Every array of a :class:`ParticleSet` holds the particles this rank owns in
+``[0, n_owned)`` and read-only halo copies of other ranks' particles after
+them. Kernels write owned entries only.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+#: Particle kinds as stored in the output's ``kind`` dataset.
+FLUID = 0
+FIXED_WALL = 1
+MOVING_WALL = 2
+
+
+class ParticleSet:
+    """Positions (N, 2), velocities (N, 2), densities, masses, global ids and kinds."""
+
+    FIELDS = ("pos", "vel", "rho", "mass", "ids", "kind")
+
+    def __init__(self, pos, vel, rho, mass, ids, kind, n_owned=None):
+        self.pos = np.ascontiguousarray(pos, dtype=np.float64).reshape(-1, 2)
+        self.vel = np.ascontiguousarray(vel, dtype=np.float64).reshape(-1, 2)
+        self.rho = np.ascontiguousarray(rho, dtype=np.float64)
+        self.mass = np.ascontiguousarray(mass, dtype=np.float64)
+        self.ids = np.ascontiguousarray(ids, dtype=np.int64)
+        self.kind = np.ascontiguousarray(kind, dtype=np.int8)
+        self.n_owned = len(self.ids) if n_owned is None else int(n_owned)
+        #: bumped whenever entries are added, removed or reordered, so that
+        #: neighbour lists indexing these arrays know they are out of date
+        self.layout = 0
+
+    def __len__(self) -> int:
+        return len(self.ids)
+
+    @property
+    def n_halo(self) -> int:
+        return len(self.ids) - self.n_owned
+
+    def select(self, index) -> "ParticleSet":
+        """A new set of the given entries (all treated as owned)."""
+        return ParticleSet(*(getattr(self, f)[index] for f in self.FIELDS))
+
+    def keep_owned(self, keep: np.ndarray) -> None:
+        """Drop the owned particles where ``keep`` is False, and all halo copies."""
+        for f in self.FIELDS:
+            setattr(self, f, np.ascontiguousarray(getattr(self, f)[: self.n_owned][keep]))
+        self.n_owned = len(self.ids)
+        self.layout += 1

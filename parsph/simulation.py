@@ -1,0 +1,247 @@
+"""The time loop: the one module that ties scene, integrator, output and ranks together."""
+
+from __future__ import annotations
+
+import math
+import time
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+from . import config as cfg
+from .config import CaseConfig, CaseError
+from .integrate import PredictorCorrector, Rates, initial_dt_limit, stable_dt
+from .io import SnapshotWriter, parallel_hdf5_available
+from .kernels import budgets, eos
+from .particles import ParticleSet
+from .progress import Progress, want_progress
+from .scene import Parameters, build_fluid, build_walls, domain_box, resolve_parameters
+
+
+def world():
+    """The default communicator (a serial run is a run on one rank)."""
+    from mpi4py import MPI
+    return MPI.COMM_WORLD
+
+
+@dataclass
+class Summary:
+    steps: int = 0
+    wall_seconds: float = 0.0
+    first_step_seconds: float = 0.0
+    particles: int = 0
+    fluid_particles: int = 0
+    dt_min: float = math.inf
+    dt_max: float = 0.0
+    removed: int = 0
+    mass_removed: float = 0.0
+    mass_initial: float = 0.0
+    mass_final: float = 0.0
+    energy_initial: float = 0.0
+    energy_final: float = 0.0
+    momentum_final: tuple = (0.0, 0.0)
+    snapshots: int = 0
+    output: str = ""
+    extra: dict = field(default_factory=dict)
+
+    @property
+    def particle_steps_per_second(self) -> float:
+        """Fluid particle-steps per second of the loop, compile time excluded
+        (the first step, which compiles or loads the kernels, is left out)."""
+        loop = self.wall_seconds - self.first_step_seconds
+        return self.fluid_particles * max(self.steps - 1, 0) / loop if loop > 0 else 0.0
+
+    def as_attrs(self) -> dict:
+        out = {k: v for k, v in self.__dict__.items() if k != "extra"}
+        out["momentum_final"] = np.asarray(self.momentum_final)
+        out["particle_steps_per_second"] = self.particle_steps_per_second
+        return out
+
+    def lines(self) -> list:
+        lost = (f"{self.removed} fluid particles left the domain "
+                f"({self.mass_removed:.6g} kg, {100 * self.mass_removed / self.mass_initial:.3g}% "
+                f"of the water)") if self.mass_initial > 0 else "no water"
+        de = self.energy_final - self.energy_initial
+        return [
+            f"steps {self.steps}, wall time {self.wall_seconds:.2f} s "
+            f"(first step, with kernel compilation or loading: {self.first_step_seconds:.2f} s)",
+            f"{self.fluid_particles} fluid + {self.particles - self.fluid_particles} wall particles, "
+            f"{self.particle_steps_per_second / 1e6:.3f} million fluid particle-steps/s, "
+            f"dt {self.dt_min:.3g} to {self.dt_max:.3g} s",
+            f"mass lost through outflow: {lost}; mass kept "
+            f"{self.mass_final:.9g} of {self.mass_initial:.9g} kg",
+            f"energy {self.energy_initial:.6g} -> {self.energy_final:.6g} J "
+            f"(change {de:+.4g} J); final momentum ({self.momentum_final[0]:.4g}, "
+            f"{self.momentum_final[1]:.4g}) kg m/s",
+            f"{self.snapshots} snapshots in {self.output}",
+        ]
+
+
+def output_path(case: CaseConfig, override=None) -> Path:
+    path = Path(override or case.output.path or f"{case.name}.h5")
+    if not path.parent.exists() and str(path.parent) not in ("", "."):
+        raise CaseError(f"output.path = {str(path)!r}: directory {str(path.parent)!r} does not exist")
+    return path
+
+
+class Simulation:
+    """Builds the scene of a validated case and runs it to ``time.end``.
+
+    All validation that can refuse the case (geometry, a fixed step past the
+    stable limit, the output path) happens in the constructor, before any file
+    is touched.
+    """
+
+    def __init__(self, case: CaseConfig, comm=None, output=None, progress_stream=None,
+                 log=print):
+        self.case = case
+        self.comm = comm if comm is not None else world()
+        self.rank = self.comm.Get_rank()
+        if self.comm.Get_size() > 1:
+            raise CaseError("parallel runs need the MPI decomposition, which this version "
+                            "does not have yet; run on one rank")
+        self.log = log if self.rank == 0 else (lambda *a, **k: None)
+        self.par: Parameters = resolve_parameters(case)
+        self.fluid: ParticleSet = build_fluid(case, self.par)
+        self.walls: ParticleSet = build_walls(case, self.par, first_id=len(self.fluid))
+        self.box = domain_box(case, self.par)
+        self.fixed_dt = None if case.time.dt == cfg.AUTO else float(case.time.dt)
+        limit = initial_dt_limit(self.par, float(self.fluid.rho.max(initial=self.par.rho0)),
+                                 case.time.cfl, case.time.force_factor)
+        self.initial_limit = limit
+        if self.fixed_dt is not None and self.fixed_dt > limit:
+            raise CaseError(
+                f"time.dt = {self.fixed_dt:g}: above the stable limit {limit:.3g} s "
+                f"(min of {case.time.cfl:g} h / c0 and {case.time.force_factor:g} sqrt(h / g), "
+                f"h = {self.par.h:g} m, c0 = {self.par.c0:.4g} m/s); "
+                f"use time.dt <= {limit:.3g} or --set time.dt=auto")
+        self.path = output_path(case, output)
+        self.rates = Rates(self.par, self.walls, skin=case.particles.skin * self.par.h,
+                           origin=(self.box[0][0], self.box[1][0]))
+        self.stepper = PredictorCorrector(self.rates, refresh_halo=self._refresh_halo)
+        self.progress = Progress(case.time.end, self.rank == 0 and want_progress(
+            case.output.progress, progress_stream), stream=progress_stream)
+        self.writer = None
+        self.t = 0.0
+        self.step = 0
+        self.last_snapshot_time = None
+        self.summary = Summary(output=str(self.path))
+
+    # ------------------------------------------------------------------ ranks
+    def _refresh_halo(self, fluid: ParticleSet) -> None:
+        """Halo copies of neighbours' particles; one rank has no neighbours."""
+
+    def _sum(self, values):
+        return self.comm.allreduce(np.asarray(values, dtype=np.float64))
+
+    # ------------------------------------------------------------------ budgets
+    def budget(self) -> dict:
+        par, f = self.par, self.fluid
+        local = budgets.fluid_budget(f.n_owned, f.pos, f.vel, f.rho, f.mass, par.rho0, par.c0,
+                                     par.gamma, 0.0, -par.gravity)
+        lj = self.rates.wall_potential(f)
+        tot = self._sum(np.append(local, [lj, f.n_owned]))
+        energy = tot[3] + tot[4] + tot[5] + tot[6]
+        return {"fluid_mass": tot[0], "momentum": tot[1:3], "kinetic_energy": tot[3],
+                "potential_energy": tot[4], "elastic_energy": tot[5], "wall_energy": tot[6],
+                "total_energy": energy, "fluid_count": int(tot[7])}
+
+    # ------------------------------------------------------------------ output
+    def _write_snapshot(self) -> None:
+        f, w, par = self.fluid, self.walls, self.par
+        n, nw = f.n_owned, w.n_owned
+        pressure = np.empty(n)
+        eos.pressure_and_sound_speed(f.rho, n, par.rho0, par.c0, par.gamma, pressure, np.empty(n),
+                                     np.empty(n))
+        fields = {
+            "position": np.concatenate([f.pos[:n], w.pos[:nw]]),
+            "velocity": np.concatenate([f.vel[:n], w.vel[:nw]]),
+            "density": np.concatenate([f.rho[:n], w.rho[:nw]]),
+            "pressure": np.concatenate([pressure, np.zeros(nw)]),
+            "mass": np.concatenate([f.mass[:n], w.mass[:nw]]),
+            "kind": np.concatenate([f.kind[:n], w.kind[:nw]]),
+            "id": np.concatenate([f.ids[:n], w.ids[:nw]]),
+        }
+        b = self.budget()
+        attrs = {k: v for k, v in b.items()}
+        attrs["removed_count"] = self.summary.removed
+        attrs["removed_mass"] = self.summary.mass_removed
+        self.writer.write(self.t, self.step, fields, attrs)
+        self.summary.snapshots += 1
+        self.last_snapshot_time = self.t
+        return b
+
+    # ------------------------------------------------------------------ outflow
+    def _remove_outflow(self) -> None:
+        f = self.fluid
+        n = f.n_owned
+        (x0, x1), (y0, y1) = self.box
+        p = f.pos[:n]
+        keep = (p[:, 0] >= x0) & (p[:, 0] <= x1) & (p[:, 1] >= y0) & (p[:, 1] <= y1)
+        keep &= np.isfinite(p).all(axis=1)
+        if not keep.all():
+            gone = ~keep
+            self.summary.removed += int(gone.sum())
+            self.summary.mass_removed += float(f.mass[:n][gone].sum())
+            f.keep_owned(keep)
+
+    # ------------------------------------------------------------------ loop
+    def run(self) -> Summary:
+        case, s = self.case, self.summary
+        self.writer = SnapshotWriter(self.path, self.comm, cfg.to_yaml(case), case.name,
+                                     self.par.as_attrs())
+        if not parallel_hdf5_available():
+            self.log("note: h5py has no MPI support; snapshots are gathered and written by rank 0")
+        s.particles = int(self._sum([self.fluid.n_owned + self.walls.n_owned])[0])
+        s.fluid_particles = int(self._sum([self.fluid.n_owned])[0])
+        start_budget = self._write_snapshot()
+        s.mass_initial = start_budget["fluid_mass"]
+        s.energy_initial = start_budget["total_energy"]
+        interval = case.output.interval
+        next_out = 1
+        t_end = case.time.end
+        started = time.perf_counter()
+        while self.t < t_end * (1.0 - 1e-12):
+            self.stepper.start_step(self.fluid)
+            dt = self.fixed_dt
+            if dt is None:
+                dt = stable_dt(self.par, self.rates, self.fluid.n_owned, case.time.cfl,
+                               case.time.force_factor)
+                dt = self.comm.allreduce(dt, op=_mpi_min())
+                if not math.isfinite(dt):  # no fluid left anywhere
+                    dt = min(next_out * interval, t_end) - self.t
+            t_target = min(next_out * interval, t_end)
+            landing = self.t + dt >= t_target * (1.0 - 1e-12)
+            if landing:
+                dt = t_target - self.t
+            self.stepper.finish_step(self.fluid, dt)
+            self.t = t_target if landing else self.t + dt
+            self.step += 1
+            if not landing:  # steps shortened to land on an output time do not count
+                s.dt_min = min(s.dt_min, dt)
+            s.dt_max = max(s.dt_max, dt)
+            self._remove_outflow()
+            if self.step == 1:
+                s.first_step_seconds = time.perf_counter() - started
+            if landing and t_target == next_out * interval:
+                self._write_snapshot()
+                next_out += 1
+            self.progress.update(self.t, self.step, dt)
+        s.wall_seconds = time.perf_counter() - started
+        self.progress.close()
+        s.steps = self.step
+        end_budget = self.budget()
+        s.mass_final = end_budget["fluid_mass"]
+        s.energy_final = end_budget["total_energy"]
+        s.momentum_final = tuple(float(v) for v in end_budget["momentum"])
+        if self.t != self.last_snapshot_time:
+            self._write_snapshot()
+        s.dt_min = min(s.dt_min, s.dt_max)
+        self.writer.write_summary(s.as_attrs())
+        return s
+
+
+def _mpi_min():
+    from mpi4py import MPI
+    return MPI.MIN

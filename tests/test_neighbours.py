@@ -1,0 +1,89 @@
+"""The cell list and Verlet lists find exactly the pairs a brute-force search finds."""
+
+import numpy as np
+import pytest
+
+from parsph.integrate import VerletList
+from parsph.kernels.cells import neighbours_bruteforce
+from parsph.particles import FLUID, ParticleSet
+
+
+def particle_set(pos, first_id=0):
+    n = len(pos)
+    return ParticleSet(pos, np.zeros_like(pos), np.ones(n), np.ones(n),
+                       first_id + np.arange(n), np.full(n, FLUID))
+
+
+def listed_pairs(vl, n):
+    return {(i, int(j)) for i in range(n) for j in vl.table[i, : vl.count[i]]}
+
+
+def clouds():
+    rng = np.random.default_rng(7)
+    yield "random", rng.uniform(-0.3, 1.1, size=(700, 2))
+    k = np.arange(30) * 0.01 + 0.005
+    xs, ys = np.meshgrid(k, k)
+    yield "lattice", np.column_stack([xs.ravel(), ys.ravel()])
+    yield "clustered", np.concatenate([rng.normal(0.2, 0.01, (300, 2)),
+                                       rng.normal(0.5, 0.03, (300, 2))])
+
+
+@pytest.mark.parametrize("name,pos", list(clouds()))
+@pytest.mark.parametrize("radius", [0.013, 0.026, 0.1])
+def test_fluid_lists_equal_brute_force(name, pos, radius):
+    ps = particle_set(pos)
+    vl = VerletList(radius, 0.0, True, (-1.0, -1.0), radius)
+    vl.build(ps, ps)
+    expected = {(int(i), int(j)) for i, j in neighbours_bruteforce(pos, len(pos), pos, len(pos),
+                                                                  radius) if i != j}
+    assert listed_pairs(vl, len(pos)) == expected
+    assert len(expected) > 0
+
+
+def test_rows_sorted_by_cell_then_id_whatever_the_array_order():
+    rng = np.random.default_rng(3)
+    pos = rng.uniform(0, 0.2, size=(400, 2))
+    a = particle_set(pos)
+    perm = rng.permutation(len(pos))
+    b = ParticleSet(pos[perm], np.zeros_like(pos), np.ones(400), np.ones(400), a.ids[perm],
+                    a.kind)
+    lists = []
+    for ps in (a, b):
+        vl = VerletList(0.03, 0.005, True, (0.0, 0.0), 0.03)
+        vl.build(ps, ps)
+        rows = {}
+        for i in range(len(ps)):
+            rows[int(ps.ids[i])] = [int(ps.ids[j]) for j in vl.table[i, : vl.count[i]]]
+        lists.append(rows)
+    # the same neighbour ids in the same order, although the arrays were shuffled
+    assert lists[0] == lists[1]
+
+
+def test_wall_list_and_table_growth():
+    rng = np.random.default_rng(5)
+    fluid = particle_set(rng.uniform(0, 0.1, size=(300, 2)))
+    wall_pos = np.column_stack([np.linspace(0, 0.1, 2000), np.zeros(2000)])  # dense: long rows
+    walls = particle_set(wall_pos, first_id=300)
+    vl = VerletList(0.02, 0.0, False, (-0.05, -0.05), 0.02)
+    vl.build(fluid, walls)
+    expected = {(int(i), int(j)) for i, j in neighbours_bruteforce(
+        fluid.pos, 300, wall_pos, 2000, 0.02)}
+    assert listed_pairs(vl, 300) == expected
+    assert vl.table.shape[1] >= vl.count.max() > 16
+
+
+def test_rebuilds_only_when_moved_half_the_skin():
+    pos = np.random.default_rng(1).uniform(0, 0.1, size=(200, 2))
+    ps = particle_set(pos)
+    vl = VerletList(0.02, 0.004, True, (0.0, 0.0), 0.02)
+    vl.update(ps, ps)
+    assert vl.builds == 1
+    ps.pos[0, 0] += 0.0019        # less than skin / 2
+    vl.update(ps, ps)
+    assert vl.builds == 1
+    ps.pos[0, 0] += 0.0002        # now past it
+    vl.update(ps, ps)
+    assert vl.builds == 2
+    ps.keep_owned(np.arange(200) != 5)   # arrays rearranged: rebuild
+    vl.update(ps, ps)
+    assert vl.builds == 3
