@@ -78,3 +78,31 @@ def front_errors(t: np.ndarray, x_front: np.ndarray, width: float, gravity: floa
     errors = np.array([rms(s) for s in shifts])
     k = int(np.argmin(errors))
     return raw, float(shifts[k]), float(errors[k])
+
+
+def hydrostatic_errors(snapshot: dict, rho0: float, gravity: float, surface: float,
+                       dx: float) -> dict:
+    """Pressure of still water against rho0 g (surface - y).
+
+    Returns the relative L2 error over all fluid particles, and the mean
+    pressure of the lowest row of particles against the hydrostatic pressure at
+    that row's mean height (the bottom pressure), with that relative error.
+    """
+    fluid = snapshot["kind"] == FLUID
+    y = snapshot["position"][fluid, 1]
+    p = snapshot["pressure"][fluid]
+    exact = rho0 * gravity * (surface - y)
+    l2 = float(np.sqrt(np.mean((p - exact) ** 2)) / np.sqrt(np.mean(exact ** 2)))
+    bottom = y < y.min() + 0.5 * dx
+    p_bottom = float(p[bottom].mean())
+    p_exact = float(rho0 * gravity * (surface - y[bottom].mean()))
+    return {"l2": l2, "bottom_pressure": p_bottom, "bottom_exact": p_exact,
+            "bottom_error": p_bottom / p_exact - 1.0}
+
+
+def displacement(first: dict, later: dict) -> np.ndarray:
+    """Distance each fluid particle has moved (both snapshots sorted by id)."""
+    fluid = first["kind"] == FLUID
+    ids = first["id"][fluid]
+    idx = np.searchsorted(later["id"], ids)
+    return np.linalg.norm(later["position"][idx] - first["position"][fluid], axis=1)

@@ -88,6 +88,8 @@ class TimeConfig:
 class ParticleConfig:
     dx: float = number(dataclasses.MISSING, "initial fluid particle spacing, m", gt=0.0)
     h_factor: float = number(1.3, "smoothing length h = h_factor dx", ge=0.5, le=3.0)
+    kernel: str = text("cubic_spline", "smoothing kernel, support 2h",
+                       choices=("cubic_spline", "wendland_c2"))
     skin: float = number(0.3, "Verlet-list skin in units of h (lists are rebuilt when a particle "
                          "has moved half of it); 0 rebuilds them at every evaluation", ge=0.0,
                          le=2.0)
@@ -105,12 +107,23 @@ class PhysicsConfig:
         gt=0.0, auto=True)
     alpha: float = number(0.01, "Monaghan artificial viscosity, linear term", ge=0.0)
     beta: float = number(0.0, "Monaghan artificial viscosity, quadratic term", ge=0.0)
+    density_diffusion: float = number(
+        0.0, "delta of the delta-SPH density diffusion (Molteni & Colagrossi 2009, hydrostatic "
+        "part removed as Fourtakas et al. 2019); 0 = off, 0.1 is usual", ge=0.0, le=1.0)
 
 
 @dataclass(frozen=True)
 class BoundaryConfig:
+    method: str = text(
+        "lennard_jones", "'lennard_jones': one row of repulsive wall particles (the seed paper); "
+        "'dummy': layers of wall particles in the SPH sums (Adami et al. 2012)",
+        choices=("lennard_jones", "dummy"))
     spacing: typing.Union[float, str] = number(
-        AUTO, "wall-particle spacing, m; 'auto' = dx / 2", gt=0.0, auto=True)
+        AUTO, "wall-particle spacing, m; 'auto' = dx / 2 (lennard_jones) or dx (dummy)",
+        gt=0.0, auto=True)
+    layers: typing.Union[float, str] = number(
+        AUTO, "dummy walls: layers behind each wall; 'auto' = enough to fill 2h",
+        ge=1, le=10, auto=True, integer=True)
     r0: typing.Union[float, str] = number(
         AUTO, "Lennard-Jones cut-off, m; 'auto' = the wall-particle spacing", gt=0.0, auto=True)
     strength: typing.Union[float, str] = number(
@@ -388,6 +401,13 @@ def _label(kind, index, item):
     return f"{kind}[{index}]" + (f" ({item.name})" if item.name else "")
 
 
+def wall_spacing(case: CaseConfig) -> float:
+    """Spacing of wall particles along a wall."""
+    if case.boundary.spacing != AUTO:
+        return case.boundary.spacing
+    return case.particles.dx * (0.5 if case.boundary.method == "lennard_jones" else 1.0)
+
+
 def check_geometry(case: CaseConfig) -> None:
     """Refuse scenes that cannot be built: dx larger than the water, water outside
     or across the walls, walls shorter than their particle spacing."""
@@ -395,7 +415,7 @@ def check_geometry(case: CaseConfig) -> None:
         raise CaseError(f"boundary.p1 = {case.boundary.p1:g}: must be > boundary.p2 = "
                         f"{case.boundary.p2:g} (repulsion must win at short range)")
     dx = case.particles.dx
-    spacing = dx / 2 if case.boundary.spacing == AUTO else case.boundary.spacing
+    spacing = wall_spacing(case)
     if spacing > dx:
         raise CaseError(f"boundary.spacing = {spacing:g}: must be <= particles.dx = {dx:g}, "
                         "or the water leaks between wall particles")

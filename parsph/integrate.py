@@ -14,7 +14,7 @@ import math
 
 import numpy as np
 
-from .kernels import cells, eos, neighbours, rates, stepping, walls as wall_kernels
+from .kernels import cells, dummy, eos, neighbours, rates, stepping, walls as wall_kernels
 from .particles import ParticleSet
 from .scene import Parameters
 
@@ -92,6 +92,12 @@ class VerletList:
         if self.key is None or self.stale(query, source, source_moves):
             self.build(query, source)
 
+    def spatial_order(self, particles: ParticleSet) -> np.ndarray:
+        """A permutation of the owned particles by cell (row by row) and by id
+        within a cell, the order neighbours are visited in."""
+        n = particles.n_owned
+        return CellList(particles.pos, n, particles.ids, self.cell_size, self.origin).items
+
 
 class Rates:
     """Evaluates d rho/dt and dv/dt of the owned fluid particles.
@@ -107,13 +113,25 @@ class Rates:
         self.walls = walls
         self.walls_move = walls_move
         self.fluid_list = VerletList(par.support, skin, True, origin, par.support)
-        # wall cells as large as the fluid's: the short Lennard-Jones reach on
-        # its own would make a fine grid of mostly empty cells along long walls
-        self.wall_list = (VerletList(par.r0, skin, False, origin, par.support + skin)
-                          if len(walls) else None)
+        self.dummy_walls = par.boundary == "dummy" and len(walls) > 0
+        self.wall_list = None        # fluid -> walls
+        self.wall_fluid_list = None  # walls -> fluid (dummy walls' pressure)
+        if len(walls):
+            # wall cells as large as the fluid's: the short Lennard-Jones reach on
+            # its own would make a fine grid of mostly empty cells along long walls
+            reach = par.support if self.dummy_walls else par.r0
+            self.wall_list = VerletList(reach, skin, False, origin, par.support + skin)
+        if self.dummy_walls:
+            self.wall_fluid_list = VerletList(par.support, skin, False, origin, par.support + skin)
+            nw = len(walls)
+            self.wall_p = np.zeros(nw)
+            self.wall_rho = np.full(nw, par.rho0)
+            self.wall_p_over_rho2 = np.zeros(nw)
+            self.wall_acc = np.zeros((nw, 2))
+            # normals point into the water; a wall facing down is a ceiling
+            self.wall_faces_down = walls.normal[:, 1] < -0.5
         self.pressure = np.empty(0)
-        self.sound_speed = np.empty(0)
-        self.p_over_rho2 = np.empty(0)
+        self.state = np.empty((0, rates.STATE_WIDTH))
         self.drho_dt = np.empty(0)
         self.acc = np.empty((0, 2))
         self.mu_max = np.empty(0)
@@ -121,12 +139,18 @@ class Rates:
     def _buffers(self, n_all: int, n_owned: int) -> None:
         if len(self.pressure) != n_all:
             self.pressure = np.empty(n_all)
-            self.sound_speed = np.empty(n_all)
-            self.p_over_rho2 = np.empty(n_all)
+            self.state = np.empty((n_all, rates.STATE_WIDTH))
         if len(self.drho_dt) != n_owned:
             self.drho_dt = np.empty(n_owned)
             self.acc = np.empty((n_owned, 2))
             self.mu_max = np.empty(n_owned)
+
+    def sort_if_stale(self, fluid: ParticleSet) -> None:
+        """When the fluid's neighbour list is due for rebuilding, first put the
+        owned particles in spatial order, so that neighbours sit close together
+        in memory (the rate loop then reads few cache lines per particle)."""
+        if self.fluid_list.key is None or self.fluid_list.stale(fluid, fluid, True):
+            fluid.reorder_owned(self.fluid_list.spatial_order(fluid))
 
     def evaluate(self, fluid: ParticleSet) -> None:
         """Fill ``drho_dt``, ``acc`` and ``mu_max`` for ``fluid``'s owned particles;
@@ -134,25 +158,41 @@ class Rates:
         par = self.par
         n_all, n_owned = len(fluid), fluid.n_owned
         self._buffers(n_all, n_owned)
-        eos.pressure_and_sound_speed(fluid.rho, n_all, par.rho0, par.c0, par.gamma,
-                                     self.pressure, self.sound_speed, self.p_over_rho2)
+        eos.pack_state(n_all, fluid.pos, fluid.vel, fluid.mass, fluid.rho, par.rho0, par.c0,
+                       par.gamma, self.state, self.pressure)
         fl = self.fluid_list
         fl.update(fluid, fluid)
-        rates.fluid_rates(n_owned, fluid.pos, fluid.vel, fluid.rho, self.p_over_rho2,
-                          self.sound_speed, fluid.mass, fl.count, fl.table,
-                          par.h, par.alpha, par.beta, par.with_viscosity,
-                          self.gravity[0], self.gravity[1],
+        rates.fluid_rates(n_owned, self.state, fl.count, fl.table, par.h, par.kernel,
+                          par.alpha, par.beta, par.with_viscosity, par.delta, par.rho0, par.c0, self.gravity[0], self.gravity[1],
                           self.drho_dt, self.acc, self.mu_max)
-        if self.wall_list is not None:
+        if self.dummy_walls:
+            self._dummy_walls(fluid)
+        elif self.wall_list is not None:
             wl = self.wall_list
             wl.update(fluid, self.walls, self.walls_move)
             wall_kernels.wall_forces(n_owned, fluid.pos, self.walls.pos, wl.count,
                                      wl.table, par.strength, par.r0, par.p1, par.p2,
                                      self.acc)
 
+    def _dummy_walls(self, fluid: ParticleSet) -> None:
+        par, walls = self.par, self.walls
+        wf, fw = self.wall_fluid_list, self.wall_list
+        # walls as queries: every wall entry is "owned" for this purpose
+        wf.update(walls, fluid, True)
+        dummy.wall_pressure(len(walls), walls.pos, self.wall_acc, self.wall_faces_down,
+                            self.state, self.pressure, wf.count, wf.table, par.h,
+                            par.kernel, par.rho0, par.c0, par.gamma, self.gravity[0],
+                            self.gravity[1], 0.5 * par.wall_spacing,
+                            self.wall_p, self.wall_rho, self.wall_p_over_rho2)
+        fw.update(fluid, walls, self.walls_move)
+        dummy.wall_rates(fluid.n_owned, self.state, walls.pos, walls.vel, self.wall_rho,
+                         self.wall_p_over_rho2, par.wall_spacing ** 2, fw.count, fw.table,
+                         par.h, par.kernel, par.alpha, par.beta, par.with_viscosity, par.c0,
+                         self.drho_dt, self.acc, self.mu_max)
+
     def wall_potential(self, fluid: ParticleSet) -> float:
         """Lennard-Jones potential energy of the owned fluid particles, J."""
-        if self.wall_list is None or fluid.n_owned == 0:
+        if self.dummy_walls or self.wall_list is None or fluid.n_owned == 0:
             return 0.0
         par, wl = self.par, self.wall_list
         wl.update(fluid, self.walls, self.walls_move)
@@ -171,7 +211,7 @@ def stable_dt(par: Parameters, r: Rates, n_owned: int, cfl: float, force_factor:
     """
     if n_owned == 0:
         return math.inf
-    return stepping.stable_dt(n_owned, par.h, r.acc, r.sound_speed, r.mu_max, cfl, force_factor)
+    return stepping.stable_dt(n_owned, par.h, r.acc, r.state, r.mu_max, cfl, force_factor)
 
 
 def initial_dt_limit(par: Parameters, max_density: float, cfl: float, force_factor: float) -> float:
@@ -196,7 +236,9 @@ class PredictorCorrector:
         self.refresh_halo = refresh_halo
 
     def start_step(self, fluid: ParticleSet) -> None:
-        """Rates at t^n (they also set the step length)."""
+        """Rates at t^n (they also set the step length). Between steps, the
+        only time no stage state is held, the particles may be re-sorted."""
+        self.rates.sort_if_stale(fluid)
         self.refresh_halo(fluid)
         self.rates.evaluate(fluid)
 

@@ -16,17 +16,22 @@ MOVING_WALL = 2
 
 
 class ParticleSet:
-    """Positions (N, 2), velocities (N, 2), densities, masses, global ids and kinds."""
+    """Positions (N, 2), velocities (N, 2), densities, masses, global ids and kinds,
+    and any ``extra`` per-particle arrays (walls carry their ``normal``), which
+    travel with the particles through every selection and reordering."""
 
-    FIELDS = ("pos", "vel", "rho", "mass", "ids", "kind")
+    BASE_FIELDS = ("pos", "vel", "rho", "mass", "ids", "kind")
 
-    def __init__(self, pos, vel, rho, mass, ids, kind, n_owned=None):
+    def __init__(self, pos, vel, rho, mass, ids, kind, n_owned=None, extra=None):
         self.pos = np.ascontiguousarray(pos, dtype=np.float64).reshape(-1, 2)
         self.vel = np.ascontiguousarray(vel, dtype=np.float64).reshape(-1, 2)
         self.rho = np.ascontiguousarray(rho, dtype=np.float64)
         self.mass = np.ascontiguousarray(mass, dtype=np.float64)
         self.ids = np.ascontiguousarray(ids, dtype=np.int64)
         self.kind = np.ascontiguousarray(kind, dtype=np.int8)
+        self.FIELDS = self.BASE_FIELDS + tuple(extra or ())
+        for name, values in (extra or {}).items():
+            setattr(self, name, np.ascontiguousarray(values))
         self.n_owned = len(self.ids) if n_owned is None else int(n_owned)
         #: bumped whenever entries are added, removed or reordered, so that
         #: neighbour lists indexing these arrays know they are out of date
@@ -41,7 +46,17 @@ class ParticleSet:
 
     def select(self, index) -> "ParticleSet":
         """A new set of the given entries (all treated as owned)."""
-        return ParticleSet(*(getattr(self, f)[index] for f in self.FIELDS))
+        extra = {f: getattr(self, f)[index] for f in self.FIELDS[len(self.BASE_FIELDS):]}
+        return ParticleSet(*(getattr(self, f)[index] for f in self.BASE_FIELDS), extra=extra)
+
+    def reorder_owned(self, order: np.ndarray) -> None:
+        """Permute the owned particles into ``order`` (a permutation of
+        ``range(n_owned)``); halo copies stay where they are."""
+        n = self.n_owned
+        for f in self.FIELDS:
+            arr = getattr(self, f)
+            arr[:n] = arr[:n][order]
+        self.layout += 1
 
     def keep_owned(self, keep: np.ndarray) -> None:
         """Drop the owned particles where ``keep`` is False, and all halo copies."""

@@ -10,9 +10,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .config import AUTO, CaseConfig, CaseError
+from .config import AUTO, CaseConfig, CaseError, wall_spacing
 from .kernels.eos import density_from_pressure
-from .kernels.smoothing import SUPPORT
+from .kernels.smoothing import KERNELS, SUPPORT
 from .particles import FLUID, FIXED_WALL, ParticleSet
 
 
@@ -33,6 +33,10 @@ class Parameters:
     strength: float
     p1: float
     p2: float
+    boundary: str
+    wall_layers: int
+    kernel: int
+    delta: float
 
     @property
     def support(self) -> float:
@@ -67,12 +71,16 @@ def resolve_parameters(case: CaseConfig) -> Parameters:
     if c0 <= 0.0:
         raise CaseError(f"physics.gravity = {ph.gravity:g}: gives sound speed 0 "
                         "(c0 = factor sqrt(2 g depth)); gravity must be > 0")
-    spacing = dx / 2.0 if bd.spacing == AUTO else bd.spacing
+    spacing = wall_spacing(case)
+    h = case.particles.h_factor * dx
+    layers = int(math.ceil(SUPPORT * h / spacing - 1e-9)) if bd.layers == AUTO else int(bd.layers)
     r0 = spacing if bd.r0 == AUTO else bd.r0
     strength = v_char * v_char if bd.strength == AUTO else bd.strength
-    return Parameters(dx=dx, h=case.particles.h_factor * dx, rho0=ph.rho0, gamma=ph.gamma,
+    return Parameters(dx=dx, h=h, rho0=ph.rho0, gamma=ph.gamma,
                       gravity=ph.gravity, depth=depth, c0=c0, alpha=ph.alpha, beta=ph.beta,
-                      wall_spacing=spacing, r0=r0, strength=strength, p1=bd.p1, p2=bd.p2)
+                      wall_spacing=spacing, r0=r0, strength=strength, p1=bd.p1, p2=bd.p2,
+                      boundary=bd.method, wall_layers=layers,
+                      kernel=KERNELS[case.particles.kernel], delta=ph.density_diffusion)
 
 
 def lattice(lo: float, hi: float, dx: float) -> np.ndarray:
@@ -105,24 +113,97 @@ def build_fluid(case: CaseConfig, par: Parameters, first_id: int = 0) -> Particl
     return ParticleSet(pos, np.zeros_like(pos), rho, mass, ids, kind)
 
 
-def build_walls(case: CaseConfig, par: Parameters, first_id: int) -> ParticleSet:
-    """Boundary particles at equal spacing along each wall, ends included;
-    a point shared by two walls (a corner) carries one particle."""
-    points = []
-    for w in case.walls:
+def _inward_normal(w, fluid_centre):
+    a, b = np.array(w.start), np.array(w.end)
+    tangent = (b - a) / np.linalg.norm(b - a)
+    normal = np.array([-tangent[1], tangent[0]])
+    if np.dot(fluid_centre - 0.5 * (a + b), normal) < 0.0:
+        normal = -normal
+    return normal
+
+
+def _wall_line(w, spacing, fluid_centre):
+    """Particles along the wall line, ends included (Lennard-Jones walls)."""
+    a, b = np.array(w.start), np.array(w.end)
+    n = max(int(round(np.linalg.norm(b - a) / spacing)), 1)
+    t = np.linspace(0.0, 1.0, n + 1)[:, None]
+    return a + t * (b - a), np.tile(_inward_normal(w, fluid_centre), (n + 1, 1))
+
+
+def _wall_layers(w, spacing, layers, fluid_centre, extend_start, extend_end):
+    """Layers of dummy particles behind the wall, on the side away from the water,
+    at (k + 1/2) spacing from the wall line; continued past an end that meets
+    another wall by the layers' depth, so that the corner is filled."""
+    a, b = np.array(w.start), np.array(w.end)
+    length = np.linalg.norm(b - a)
+    tangent = (b - a) / length
+    normal = _inward_normal(w, fluid_centre)
+    n_along = max(int(round(length / spacing)), 1)
+    step = length / n_along
+    along = (np.arange(-layers * extend_start, n_along + layers * extend_end) + 0.5) * step
+    depth = (np.arange(layers) + 0.5) * spacing
+    s, d = np.meshgrid(along, depth, indexing="xy")
+    points = a + s.ravel()[:, None] * tangent - d.ravel()[:, None] * normal
+    return points, np.tile(normal, (len(points), 1))
+
+
+def _meets_other_wall(point, index, walls, tol):
+    """True when ``point`` lies within ``tol`` of a wall other than ``walls[index]``."""
+    p = np.asarray(point)
+    for k, w in enumerate(walls):
+        if k == index:
+            continue
         a, b = np.array(w.start), np.array(w.end)
-        n = max(int(round(np.linalg.norm(b - a) / par.wall_spacing)), 1)
-        t = np.linspace(0.0, 1.0, n + 1)[:, None]
-        points.append(a + t * (b - a))
-    pos = np.concatenate(points) if points else np.empty((0, 2))
-    if len(pos):
-        key = np.round(pos / (1e-6 * par.wall_spacing)).astype(np.int64)
-        _, first = np.unique(key, axis=0, return_index=True)
-        pos = pos[np.sort(first)]
+        t = np.clip(np.dot(p - a, b - a) / np.dot(b - a, b - a), 0.0, 1.0)
+        if np.linalg.norm(a + t * (b - a) - p) <= tol:
+            return True
+    return False
+
+
+def _drop_close(points, tol):
+    """Indices of the points kept when any point closer than ``tol`` to an earlier
+    kept one is dropped."""
+    kept = []
+    cells = {}
+    for k, p in enumerate(points):
+        key = (int(np.floor(p[0] / tol)), int(np.floor(p[1] / tol)))
+        near = False
+        for dx in (-1, 0, 1):
+            for dy in (-1, 0, 1):
+                for q in cells.get((key[0] + dx, key[1] + dy), ()):
+                    if (p[0] - q[0]) ** 2 + (p[1] - q[1]) ** 2 < tol * tol:
+                        near = True
+        if not near:
+            kept.append(k)
+            cells.setdefault(key, []).append(p)
+    return np.array(kept, dtype=np.int64)
+
+
+def build_walls(case: CaseConfig, par: Parameters, first_id: int,
+                fluid: ParticleSet = None) -> ParticleSet:
+    """Wall particles: one row along each wall line (Lennard-Jones walls) or
+    ``wall_layers`` layers behind it (dummy walls). Particles closer than half
+    the spacing to one already placed (shared corners) are dropped."""
+    centre = (fluid.pos.mean(axis=0) if fluid is not None and len(fluid)
+              else np.mean([[np.mean(b.x), np.mean(b.y)] for b in case.fluid], axis=0))
+    if par.boundary == "lennard_jones":
+        points = [_wall_line(w, par.wall_spacing, centre) for w in case.walls]
+    else:
+        points = [_wall_layers(w, par.wall_spacing, par.wall_layers, centre,
+                               _meets_other_wall(w.start, k, case.walls, par.wall_spacing),
+                               _meets_other_wall(w.end, k, case.walls, par.wall_spacing))
+                  for k, w in enumerate(case.walls)]
+    if points:
+        keep = _drop_close(np.concatenate([p for p, _ in points]), 0.5 * par.wall_spacing)
+        pos = np.concatenate([p for p, _ in points])[keep]
+        normal = np.concatenate([q for _, q in points])[keep]
+    else:
+        pos, normal = np.empty((0, 2)), np.empty((0, 2))
     n = len(pos)
     ids = first_id + np.arange(n, dtype=np.int64)
-    return ParticleSet(pos, np.zeros_like(pos), np.full(n, par.rho0), np.zeros(n), ids,
-                       np.full(n, FIXED_WALL, dtype=np.int8))
+    mass = par.rho0 * par.wall_spacing ** 2 if par.boundary == "dummy" else 0.0
+    return ParticleSet(pos, np.zeros_like(pos), np.full(n, par.rho0), np.full(n, mass), ids,
+                       np.full(n, FIXED_WALL, dtype=np.int8), extra={"normal": normal})
 
 
 def domain_box(case: CaseConfig, par: Parameters):

@@ -104,7 +104,7 @@ class Simulation:
         self.log = log if self.rank == 0 else (lambda *a, **k: None)
         self.par: Parameters = resolve_parameters(case)
         self.fluid: ParticleSet = build_fluid(case, self.par)
-        self.walls: ParticleSet = build_walls(case, self.par, first_id=len(self.fluid))
+        self.walls: ParticleSet = build_walls(case, self.par, len(self.fluid), self.fluid)
         self.box = domain_box(case, self.par)
         self.fixed_dt = None if case.time.dt == cfg.AUTO else float(case.time.dt)
         limit = initial_dt_limit(self.par, float(self.fluid.rho.max(initial=self.par.rho0)),
@@ -177,9 +177,10 @@ class Simulation:
         f = self.fluid
         n = f.n_owned
         (x0, x1), (y0, y1) = self.box
+        if budgets.count_outside(f.pos, n, x0, x1, y0, y1) == 0:
+            return
         p = f.pos[:n]
         keep = (p[:, 0] >= x0) & (p[:, 0] <= x1) & (p[:, 1] >= y0) & (p[:, 1] <= y1)
-        keep &= np.isfinite(p).all(axis=1)
         if not keep.all():
             gone = ~keep
             self.summary.removed += int(gone.sum())

@@ -22,3 +22,15 @@ def fluid_budget(n_owned, pos, vel, rho, mass, rho0, c0, gamma, gx, gy):
         out[4] -= m * (gx * pos[i, 0] + gy * pos[i, 1])
         out[5] += m * elastic_energy(rho[i], rho0, c0, gamma)
     return out
+
+
+@jit
+def count_outside(pos, n, x0, x1, y0, y1):
+    """Number of ``pos[:n]`` outside the box [x0, x1] x [y0, y1] (NaN counts as outside)."""
+    k = 0
+    for i in range(n):
+        x = pos[i, 0]
+        y = pos[i, 1]
+        if not (x >= x0 and x <= x1 and y >= y0 and y <= y1):
+            k += 1
+    return k

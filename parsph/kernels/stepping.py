@@ -43,11 +43,12 @@ def correct(n_owned, dt, pos0, vel0, rho0, acc, drho_dt, pos, vel, rho):
 
 
 @jit
-def stable_dt(n_owned, h, acc, sound_speed, mu_max, cfl, force_factor):
-    """min over owned i of cfl h / (c_i + mu_max_i) and force_factor sqrt(h / |a_i|)."""
+def stable_dt(n_owned, h, acc, state, mu_max, cfl, force_factor):
+    """min over owned i of cfl h / (c_i + mu_max_i) and force_factor sqrt(h / |a_i|);
+    c_i is the last column of the packed ``state``."""
     dt = math.inf
     for i in range(n_owned):
-        dt_cv = cfl * h / (sound_speed[i] + mu_max[i])
+        dt_cv = cfl * h / (state[i, 7] + mu_max[i])
         if dt_cv < dt:
             dt = dt_cv
         a2 = acc[i, 0] * acc[i, 0] + acc[i, 1] * acc[i, 1]

@@ -1,0 +1,73 @@
+#!/usr/bin/env python
+"""Throughput of the dam break at the paper's resolution and at 4x the particles.
+
+    NUMBA_NUM_THREADS=1 python scripts/bench.py [--end 0.15] [--record]
+
+Prints, per resolution: particles, steps, wall seconds and particle-steps per
+second (fluid particles, and all particles), with the numba compile time
+measured apart (a fresh, private kernel cache is used, so compilation is real
+and is not counted in the runs). ``--record`` also writes the table to
+scripts/results/bench.txt.
+"""
+
+import argparse
+import os
+import platform
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parent.parent
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--end", type=float, default=0.15, help="simulated seconds per run")
+    ap.add_argument("--dx", type=float, nargs="+", default=[0.005, 0.0025],
+                    help="particle spacings to run (default: paper's and half of it)")
+    ap.add_argument("--boundary", default="lennard_jones", choices=["lennard_jones", "dummy"])
+    ap.add_argument("--record", action="store_true", help="write scripts/results/bench.txt")
+    args = ap.parse_args()
+
+    cache = tempfile.mkdtemp(prefix="parsph-bench-cache-")
+    os.environ["NUMBA_CACHE_DIR"] = cache        # before numba is imported: a cold compile
+    from parsph.config import load_case
+    from parsph.simulation import Simulation
+
+    case_file = ROOT / "cases" / "dam_break.yaml"
+    out = Path(tempfile.mkdtemp(prefix="parsph-bench-")) / "bench.h5"
+
+    def run(overrides):
+        case = load_case(case_file, [*overrides, f"boundary.method={args.boundary}",
+                                     "output.progress=false"])
+        return Simulation(case, output=out, log=lambda *a: None).run()
+
+    t0 = time.perf_counter()
+    run(["time.end=0.0005", "particles.dx=0.02", "output.interval=1"])
+    compile_s = time.perf_counter() - t0
+
+    threads = os.environ.get("NUMBA_NUM_THREADS", "(numba default)")
+    lines = [f"# parsph dam-break benchmark, {time.strftime('%Y-%m-%d')}, "
+             f"{platform.processor() or platform.machine()}, NUMBA_NUM_THREADS={threads}, "
+             f"boundary={args.boundary}, {args.end:g} s simulated",
+             f"numba compile (cold cache, tiny run): {compile_s:.1f} s",
+             f"{'dx':>8} {'fluid':>7} {'total':>7} {'steps':>6} {'wall_s':>8} "
+             f"{'Mfluid-ps/s':>12} {'Mall-ps/s':>10}"]
+    for dx in args.dx:
+        s = run([f"time.end={args.end}", f"particles.dx={dx}", f"output.interval={args.end}"])
+        loop = s.wall_seconds - s.first_step_seconds
+        all_rate = s.particles * (s.steps - 1) / loop
+        lines.append(f"{dx:8.5f} {s.fluid_particles:7d} {s.particles:7d} {s.steps:6d} "
+                     f"{s.wall_seconds:8.2f} {s.particle_steps_per_second / 1e6:12.3f} "
+                     f"{all_rate / 1e6:10.3f}")
+    text = "\n".join(lines)
+    print(text)
+    if args.record:
+        path = ROOT / "scripts" / "results" / "bench.txt"
+        path.write_text(text + "\n")
+        print(f"recorded in {path}", file=sys.stderr)
+
+
+if __name__ == "__main__":
+    main()
