@@ -14,6 +14,7 @@ from .config import CaseConfig, CaseError
 from .integrate import PredictorCorrector, Rates, initial_dt_limit, stable_dt
 from .io import SnapshotWriter, parallel_hdf5_available
 from .kernels import budgets, eos
+from .kernels.rates import STATE_WIDTH
 from .particles import ParticleSet
 from .progress import Progress, want_progress
 from .scene import Parameters, build_fluid, build_walls, domain_box, resolve_parameters
@@ -152,13 +153,16 @@ class Simulation:
         f, w, par = self.fluid, self.walls, self.par
         n, nw = f.n_owned, w.n_owned
         pressure = np.empty(n)
-        eos.pressure_and_sound_speed(f.rho, n, par.rho0, par.c0, par.gamma, pressure, np.empty(n),
-                                     np.empty(n))
+        eos.pack_state(n, f.pos, f.vel, f.mass, f.rho, par.rho0, par.c0, par.gamma,
+                       np.empty((n, STATE_WIDTH)), pressure)
+        wall_rho, wall_p = w.rho[:nw], np.zeros(nw)
+        if self.rates.dummy_walls:   # as in the last evaluation of the rates
+            wall_rho, wall_p = self.rates.wall_rho[:nw], self.rates.wall_p[:nw]
         fields = {
             "position": np.concatenate([f.pos[:n], w.pos[:nw]]),
             "velocity": np.concatenate([f.vel[:n], w.vel[:nw]]),
-            "density": np.concatenate([f.rho[:n], w.rho[:nw]]),
-            "pressure": np.concatenate([pressure, np.zeros(nw)]),
+            "density": np.concatenate([f.rho[:n], wall_rho]),
+            "pressure": np.concatenate([pressure, wall_p]),
             "mass": np.concatenate([f.mass[:n], w.mass[:nw]]),
             "kind": np.concatenate([f.kind[:n], w.kind[:nw]]),
             "id": np.concatenate([f.ids[:n], w.ids[:nw]]),

@@ -40,7 +40,7 @@ def test_still_water_stays_still(still_water):
     assert max(r["max_disp_bulk"] for r in rows) < 0.1
     # where the surface cuts the kernel the layer lifts a little, most where it
     # meets the walls (see the case file): bounded, not still
-    assert max(r["max_disp"] for r in rows) < 0.3
+    assert max(r["max_disp"] for r in rows) < 0.2
     # bottom pressure within 2% of rho0 g h once settled, whole field within 2% (L2)
     assert max(abs(r["bottom_error"]) for r in settled) < 0.02
     assert max(r["l2"] for r in settled) < 0.02

@@ -28,21 +28,6 @@ def power(x, e):
 
 
 @jit_parallel
-def pressure_and_sound_speed(rho, n, rho0, c0, gamma, pressure, sound_speed, p_over_rho2):
-    """Fill ``pressure``, ``sound_speed`` and P / rho^2 of ``[0, n)`` from ``rho`` (Tait)."""
-    b = tait_b(rho0, c0, gamma)
-    half = 0.5 * (gamma - 1.0)
-    inv_rho0 = 1.0 / rho0
-    for i in prange(n):
-        r = rho[i]
-        ratio = r * inv_rho0
-        p = b * (power(ratio, gamma) - 1.0)
-        pressure[i] = p
-        sound_speed[i] = c0 * power(ratio, half)
-        p_over_rho2[i] = p / (r * r)
-
-
-@jit_parallel
 def pack_state(n, pos, vel, mass, rho, rho0, c0, gamma, state, pressure):
     """Fill the packed state rows (x, y, vx, vy, m, rho, P / rho^2, c) of
     ``[0, n)`` (see :mod:`parsph.kernels.rates`) and ``pressure``, from the Tait law."""
