@@ -55,10 +55,12 @@ def main(argv=None) -> int:
     except CaseError as err:
         return _fail(str(err))
 
+    from .parallel import abort_on_error
     from .simulation import Simulation, world
     comm = world()
     try:
-        sim = Simulation(case, comm=comm, output=args.output)
+        with abort_on_error(comm, passthrough=(CaseError,)):
+            sim = Simulation(case, comm=comm, output=args.output)
     except CaseError as err:
         if comm.Get_rank() == 0:
             _fail(str(err))
@@ -72,17 +74,15 @@ def main(argv=None) -> int:
                   f"wall particles")
         return 0
     try:
-        summary = sim.run()
+        with abort_on_error(comm, passthrough=(CaseError,)):
+            summary = sim.run()
+    except CaseError as err:
+        if comm.Get_rank() == 0:
+            _fail(str(err))
+        return 2
     except KeyboardInterrupt:
         print("\nparsph: interrupted; snapshots written so far are complete", file=sys.stderr)
         return 130
-    except Exception:
-        if comm.Get_size() > 1:
-            import traceback
-            traceback.print_exc()
-            sys.stderr.flush()
-            comm.Abort(1)
-        raise
     if comm.Get_rank() == 0:
         for line in summary.lines():
             print(line)

@@ -167,6 +167,13 @@ class OutputConfig:
 
 
 @dataclass(frozen=True)
+class ParallelConfig:
+    rebalance: float = number(
+        0.1, "move the slab edges when the largest rank holds more than (1 + rebalance) "
+        "times the mean number of fluid particles", gt=0.0)
+
+
+@dataclass(frozen=True)
 class CaseConfig:
     name: str = text("case", "case name")
     time: TimeConfig = section(TimeConfig)
@@ -177,6 +184,7 @@ class CaseConfig:
     fluid: list = items(FluidBlockConfig, "rectangular blocks of water", min_items=1)
     domain: DomainConfig = section(DomainConfig)
     output: OutputConfig = section(OutputConfig)
+    parallel: ParallelConfig = section(ParallelConfig)
 
 
 # --------------------------------------------------------------------------- parsing

@@ -38,9 +38,10 @@ class CellList:
 
 
 class VerletList:
-    """Neighbours of the owned particles of ``query`` among all ``source`` entries,
-    within ``radius + skin``; rebuilt only when some particle has moved more than
-    half the skin since the last build, or the particle arrays were rearranged.
+    """Neighbours of the first ``n_query`` particles of ``query`` (by default its
+    owned ones) among all ``source`` entries, within ``radius + skin`` at build
+    time. When to rebuild is decided for the whole run by
+    :class:`parsph.parallel.domain.Domain` (half the skin, reduced over ranks).
     """
 
     def __init__(self, radius: float, skin: float, same_set: bool, origin, cell_size: float):
@@ -51,27 +52,12 @@ class VerletList:
         self.origin = origin
         self.count = np.zeros(0, dtype=np.int64)
         self.table = np.zeros((0, 16), dtype=np.int64)
-        self.key = None
-        self.pos_query = self.pos_source = None
         self.builds = 0
 
-    def stale(self, query: ParticleSet, source: ParticleSet, source_moves: bool) -> bool:
-        if self.key != (query.layout, source.layout, query.n_owned, len(source)):
-            return True
-        limit = (0.5 * self.skin) ** 2
-        if neighbours.max_displacement2(query.pos, self.pos_query, query.n_owned) > limit:
-            return True
-        if self.same_set:  # owned entries were checked as queries; halo copies here
-            n = query.n_owned
-            return neighbours.max_displacement2(source.pos[n:], self.pos_source[n:],
-                                                len(source) - n) > limit
-        return source_moves and neighbours.max_displacement2(
-            source.pos, self.pos_source, len(source)) > limit
-
-    def build(self, query: ParticleSet, source: ParticleSet) -> None:
+    def build(self, query: ParticleSet, source: ParticleSet, n_query=None) -> None:
         reach = self.radius + self.skin
         grid = CellList(source.pos, len(source), source.ids, self.cell_size, self.origin)
-        n = query.n_owned
+        n = query.n_owned if n_query is None else n_query
         if len(self.count) != n:
             self.count = np.zeros(n, dtype=np.int64)
         while True:
@@ -83,14 +69,7 @@ class VerletList:
             if longest <= self.table.shape[1]:
                 break
             self.table = np.empty((n, longest + 8), dtype=np.int64)
-        self.key = (query.layout, source.layout, query.n_owned, len(source))
-        self.pos_query = query.pos[:n].copy()
-        self.pos_source = source.pos.copy()
         self.builds += 1
-
-    def update(self, query: ParticleSet, source: ParticleSet, source_moves: bool = True) -> None:
-        if self.key is None or self.stale(query, source, source_moves):
-            self.build(query, source)
 
     def spatial_order(self, particles: ParticleSet) -> np.ndarray:
         """A permutation of the owned particles by cell (row by row) and by id
@@ -102,39 +81,54 @@ class VerletList:
 class Rates:
     """Evaluates d rho/dt and dv/dt of the owned fluid particles.
 
-    Walls that do not move are never re-checked for displacement, and a scene
-    without walls never calls the wall kernel.
+    ``has_walls`` says whether the scene has walls at all (a rank may own none
+    for a while): a scene without walls never calls a wall kernel, and walls
+    that do not move are never moved or re-binned between rebalances.
     """
 
     def __init__(self, par: Parameters, walls: ParticleSet, skin: float, origin,
-                 walls_move: bool = False):
+                 has_walls: bool, walls_move: bool = False):
         self.par = par
         self.gravity = (0.0, -par.gravity)
         self.walls = walls
         self.walls_move = walls_move
         self.fluid_list = VerletList(par.support, skin, True, origin, par.support)
-        self.dummy_walls = par.boundary == "dummy" and len(walls) > 0
+        self.dummy_walls = par.boundary == "dummy" and has_walls
         self.wall_list = None        # fluid -> walls
         self.wall_fluid_list = None  # walls -> fluid (dummy walls' pressure)
-        if len(walls):
+        if has_walls:
             # wall cells as large as the fluid's: the short Lennard-Jones reach on
             # its own would make a fine grid of mostly empty cells along long walls
             reach = par.support if self.dummy_walls else par.r0
             self.wall_list = VerletList(reach, skin, False, origin, par.support + skin)
         if self.dummy_walls:
             self.wall_fluid_list = VerletList(par.support, skin, False, origin, par.support + skin)
-            nw = len(walls)
-            self.wall_p = np.zeros(nw)
-            self.wall_rho = np.full(nw, par.rho0)
-            self.wall_p_over_rho2 = np.zeros(nw)
-            self.wall_acc = np.zeros((nw, 2))
-            # normals point into the water; a wall facing down is a ceiling
-            self.wall_faces_down = walls.normal[:, 1] < -0.5
+            self._wall_buffers()
         self.pressure = np.empty(0)
         self.state = np.empty((0, rates.STATE_WIDTH))
         self.drho_dt = np.empty(0)
         self.acc = np.empty((0, 2))
         self.mu_max = np.empty(0)
+
+    def _wall_buffers(self) -> None:
+        nw = len(self.walls)
+        if self.dummy_walls and getattr(self, "wall_p", np.empty(0)).shape[0] != nw:
+            self.wall_p = np.zeros(nw)
+            self.wall_rho = np.full(nw, self.par.rho0)
+            self.wall_p_over_rho2 = np.zeros(nw)
+            self.wall_acc = np.zeros((nw, 2))
+            # normals point into the water; a wall facing down is a ceiling
+            self.wall_faces_down = self.walls.normal[:, 1] < -0.5
+
+    def rebuild_lists(self, fluid: ParticleSet) -> None:
+        """Neighbour lists for the current arrays (after migration and halo build)."""
+        self.fluid_list.build(fluid, fluid)
+        if self.wall_list is not None:
+            self.wall_list.build(fluid, self.walls)
+        if self.wall_fluid_list is not None:
+            # every wall entry, halo copies included, gets its pressure here
+            self.wall_fluid_list.build(self.walls, fluid, n_query=len(self.walls))
+        self._wall_buffers()
 
     def _buffers(self, n_all: int, n_owned: int) -> None:
         if len(self.pressure) != n_all:
@@ -145,12 +139,10 @@ class Rates:
             self.acc = np.empty((n_owned, 2))
             self.mu_max = np.empty(n_owned)
 
-    def sort_if_stale(self, fluid: ParticleSet) -> None:
-        """When the fluid's neighbour list is due for rebuilding, first put the
-        owned particles in spatial order, so that neighbours sit close together
-        in memory (the rate loop then reads few cache lines per particle)."""
-        if self.fluid_list.key is None or self.fluid_list.stale(fluid, fluid, True):
-            fluid.reorder_owned(self.fluid_list.spatial_order(fluid))
+    def sort(self, fluid: ParticleSet) -> None:
+        """Put the owned particles in spatial order, so that neighbours sit close
+        together in memory (the rate loop then reads few cache lines per particle)."""
+        fluid.reorder_owned(self.fluid_list.spatial_order(fluid))
 
     def evaluate(self, fluid: ParticleSet) -> None:
         """Fill ``drho_dt``, ``acc`` and ``mu_max`` for ``fluid``'s owned particles;
@@ -161,7 +153,6 @@ class Rates:
         eos.pack_state(n_all, fluid.pos, fluid.vel, fluid.mass, fluid.rho, par.rho0, par.c0,
                        par.gamma, self.state, self.pressure)
         fl = self.fluid_list
-        fl.update(fluid, fluid)
         rates.fluid_rates(n_owned, self.state, fl.count, fl.table, par.h, par.kernel,
                           par.alpha, par.beta, par.with_viscosity, par.delta, par.rho0, par.c0, self.gravity[0], self.gravity[1],
                           self.drho_dt, self.acc, self.mu_max)
@@ -169,7 +160,6 @@ class Rates:
             self._dummy_walls(fluid)
         elif self.wall_list is not None:
             wl = self.wall_list
-            wl.update(fluid, self.walls, self.walls_move)
             wall_kernels.wall_forces(n_owned, fluid.pos, self.walls.pos, wl.count,
                                      wl.table, par.strength, par.r0, par.p1, par.p2,
                                      self.acc)
@@ -177,14 +167,11 @@ class Rates:
     def _dummy_walls(self, fluid: ParticleSet) -> None:
         par, walls = self.par, self.walls
         wf, fw = self.wall_fluid_list, self.wall_list
-        # walls as queries: every wall entry is "owned" for this purpose
-        wf.update(walls, fluid, True)
         dummy.wall_pressure(len(walls), walls.pos, self.wall_acc, self.wall_faces_down,
                             self.state, self.pressure, wf.count, wf.table, par.h,
                             par.kernel, par.rho0, par.c0, par.gamma, self.gravity[0],
                             self.gravity[1], 0.5 * par.wall_spacing,
                             self.wall_p, self.wall_rho, self.wall_p_over_rho2)
-        fw.update(fluid, walls, self.walls_move)
         dummy.wall_rates(fluid.n_owned, self.state, walls.pos, walls.vel, self.wall_rho,
                          self.wall_p_over_rho2, par.wall_spacing ** 2, fw.count, fw.table,
                          par.h, par.kernel, par.alpha, par.beta, par.with_viscosity, par.c0,
@@ -195,7 +182,6 @@ class Rates:
         if self.dummy_walls or self.wall_list is None or fluid.n_owned == 0:
             return 0.0
         par, wl = self.par, self.wall_list
-        wl.update(fluid, self.walls, self.walls_move)
         u = wall_kernels.wall_potential(fluid.n_owned, fluid.pos, self.walls.pos, wl.count,
                                         wl.table, par.strength, par.r0, par.p1, par.p2)
         return float(np.dot(u, fluid.mass[: fluid.n_owned]))
@@ -235,11 +221,10 @@ class PredictorCorrector:
         self.rates = rates_
         self.refresh_halo = refresh_halo
 
-    def start_step(self, fluid: ParticleSet) -> None:
-        """Rates at t^n (they also set the step length). Between steps, the
-        only time no stage state is held, the particles may be re-sorted."""
-        self.rates.sort_if_stale(fluid)
-        self.refresh_halo(fluid)
+    def start_step(self, fluid: ParticleSet, halo_fresh: bool = False) -> None:
+        """Rates at t^n (they also set the step length)."""
+        if not halo_fresh:
+            self.refresh_halo(fluid)
         self.rates.evaluate(fluid)
 
     def finish_step(self, fluid: ParticleSet, dt: float) -> None:

@@ -13,6 +13,7 @@ from . import config as cfg
 from .config import CaseConfig, CaseError
 from .integrate import PredictorCorrector, Rates, initial_dt_limit, stable_dt
 from .io import SnapshotWriter, parallel_hdf5_available
+from .parallel.domain import Domain
 from .kernels import budgets, eos
 from .kernels.rates import STATE_WIDTH
 from .particles import ParticleSet
@@ -44,6 +45,13 @@ class Summary:
     momentum_final: tuple = (0.0, 0.0)
     snapshots: int = 0
     output: str = ""
+    ranks: int = 1
+    rebuilds: int = 0
+    rebalances: int = 0
+    migrated: int = 0
+    comm_seconds: float = 0.0
+    imbalance_mean: float = 1.0
+    imbalance_max: float = 1.0
     extra: dict = field(default_factory=dict)
 
     @property
@@ -76,7 +84,13 @@ class Summary:
             f"(change {de:+.4g} J); final momentum ({self.momentum_final[0]:.4g}, "
             f"{self.momentum_final[1]:.4g}) kg m/s",
             f"{self.snapshots} snapshots in {self.output}",
-        ]
+        ] + ([f"{self.ranks} ranks: {self.rebuilds} neighbour-list rebuilds, "
+              f"{self.rebalances} rebalances, {self.migrated} particles migrated; "
+              f"communication {self.comm_seconds:.2f} s "
+              f"({100 * self.comm_seconds / max(self.wall_seconds, 1e-9):.1f}% of the wall time, "
+              f"rank 0); load imbalance (max/mean fluid per rank) mean "
+              f"{self.imbalance_mean:.3f}, max {self.imbalance_max:.3f}"]
+             if self.ranks > 1 else [])
 
 
 def output_path(case: CaseConfig, override=None) -> Path:
@@ -99,9 +113,6 @@ class Simulation:
         self.case = case
         self.comm = comm if comm is not None else world()
         self.rank = self.comm.Get_rank()
-        if self.comm.Get_size() > 1:
-            raise CaseError("parallel runs need the MPI decomposition, which this version "
-                            "does not have yet; run on one rank")
         self.log = log if self.rank == 0 else (lambda *a, **k: None)
         self.par: Parameters = resolve_parameters(case)
         self.fluid: ParticleSet = build_fluid(case, self.par)
@@ -118,9 +129,18 @@ class Simulation:
                 f"h = {self.par.h:g} m, c0 = {self.par.c0:.4g} m/s); "
                 f"use time.dt <= {limit:.3g} or --set time.dt=auto")
         self.path = output_path(case, output)
-        self.rates = Rates(self.par, self.walls, skin=case.particles.skin * self.par.h,
-                           origin=(self.box[0][0], self.box[1][0]))
-        self.stepper = PredictorCorrector(self.rates, refresh_halo=self._refresh_halo)
+        skin = case.particles.skin * self.par.h
+        par = self.par
+        wall_reach = par.support if par.boundary == "dummy" else par.r0
+        # dummy walls in the halo need all the fluid within 2h of themselves
+        fluid_halo = par.support + skin + (par.support if par.boundary == "dummy" else 0.0)
+        self.domain = Domain(self.comm, fluid_halo=fluid_halo, wall_halo=wall_reach + skin,
+                             skin=skin, rebalance_threshold=case.parallel.rebalance,
+                             log=self.log)
+        self.domain.distribute(self.fluid, self.walls)
+        self.rates = Rates(self.par, self.walls, skin=skin,
+                           origin=(self.box[0][0], self.box[1][0]), has_walls=bool(case.walls))
+        self.stepper = PredictorCorrector(self.rates, refresh_halo=self.domain.refresh)
         self.progress = Progress(case.time.end, self.rank == 0 and want_progress(
             case.output.progress, progress_stream), stream=progress_stream)
         self.writer = None
@@ -130,8 +150,10 @@ class Simulation:
         self.summary = Summary(output=str(self.path))
 
     # ------------------------------------------------------------------ ranks
-    def _refresh_halo(self, fluid: ParticleSet) -> None:
-        """Halo copies of neighbours' particles; one rank has no neighbours."""
+    def _rebuild(self) -> None:
+        """Migrate, re-sort, rebuild halos, then the neighbour lists."""
+        self.domain.rebuild(self.fluid, self.walls, walls_move=False, arrange=self.rates.sort)
+        self.rates.rebuild_lists(self.fluid)
 
     def _sum(self, values):
         return self.comm.allreduce(np.asarray(values, dtype=np.float64))
@@ -190,6 +212,7 @@ class Simulation:
             self.summary.removed += int(gone.sum())
             self.summary.mass_removed += float(f.mass[:n][gone].sum())
             f.keep_owned(keep)
+            self.domain.layout_changed = True
 
     # ------------------------------------------------------------------ loop
     def run(self) -> Summary:
@@ -198,6 +221,7 @@ class Simulation:
                                      self.par.as_attrs())
         if not parallel_hdf5_available():
             self.log("note: h5py has no MPI support; snapshots are gathered and written by rank 0")
+        self._rebuild()   # lists and halos exist before anything reads them
         s.particles = int(self._sum([self.fluid.n_owned + self.walls.n_owned])[0])
         s.fluid_particles = int(self._sum([self.fluid.n_owned])[0])
         start_budget = self._write_snapshot()
@@ -207,8 +231,12 @@ class Simulation:
         next_out = 1
         t_end = case.time.end
         started = time.perf_counter()
+        dt = self.fixed_dt or self.initial_limit
         while self.t < t_end * (1.0 - 1e-12):
-            self.stepper.start_step(self.fluid)
+            rebuilt = self.domain.rebuild_due(self.fluid, dt)
+            if rebuilt:
+                self._rebuild()
+            self.stepper.start_step(self.fluid, halo_fresh=rebuilt)
             dt = self.fixed_dt
             if dt is None:
                 dt = stable_dt(self.par, self.rates, self.fluid.n_owned, case.time.cfl,
@@ -243,6 +271,13 @@ class Simulation:
         if self.t != self.last_snapshot_time:
             self._write_snapshot()
         s.dt_min = min(s.dt_min, s.dt_max)
+        d = self.domain
+        s.ranks = self.comm.Get_size()
+        s.rebuilds, s.rebalances = d.rebuilds, d.rebalances
+        s.migrated = int(self._sum([d.migrated])[0])
+        s.comm_seconds = d.comm_seconds
+        s.imbalance_mean = float(np.mean(d.imbalance_history))
+        s.imbalance_max = float(np.max(d.imbalance_history))
         self.writer.write_summary(s.as_attrs())
         return s
 

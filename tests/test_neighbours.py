@@ -72,18 +72,26 @@ def test_wall_list_and_table_growth():
     assert vl.table.shape[1] >= vl.count.max() > 16
 
 
-def test_rebuilds_only_when_moved_half_the_skin():
+def test_rebuild_due_at_half_the_skin():
+    from mpi4py import MPI
+    from parsph.parallel.domain import Domain
     pos = np.random.default_rng(1).uniform(0, 0.1, size=(200, 2))
     ps = particle_set(pos)
-    vl = VerletList(0.02, 0.004, True, (0.0, 0.0), 0.02)
-    vl.update(ps, ps)
-    assert vl.builds == 1
-    ps.pos[0, 0] += 0.0019        # less than skin / 2
-    vl.update(ps, ps)
-    assert vl.builds == 1
-    ps.pos[0, 0] += 0.0002        # now past it
-    vl.update(ps, ps)
-    assert vl.builds == 2
-    ps.keep_owned(np.arange(200) != 5)   # arrays rearranged: rebuild
-    vl.update(ps, ps)
-    assert vl.builds == 3
+    walls = particle_set(np.zeros((0, 2)), first_id=200)
+    dom = Domain(MPI.COMM_WORLD, fluid_halo=0.03, wall_halo=0.03, skin=0.004,
+                 rebalance_threshold=0.1, log=lambda *a: None)
+    dom.distribute(ps, walls)
+    assert dom.rebuild_due(ps, 1e-4)          # nothing built yet
+    dom.rebuild(ps, walls, walls_move=False)
+    assert not dom.rebuild_due(ps, 1e-4)
+    ps.pos[0, 0] += 0.0019                    # less than skin / 2 = 0.002
+    assert not dom.rebuild_due(ps, 1e-4)
+    ps.vel[0, 0] = 1.0                        # ... but one more step at 1 m/s would pass it
+    assert dom.rebuild_due(ps, 1e-4)
+    ps.vel[0, 0] = 0.0
+    ps.pos[0, 0] += 0.0002                    # now past it
+    assert dom.rebuild_due(ps, 1e-4)
+    dom.rebuild(ps, walls, walls_move=False)
+    assert not dom.rebuild_due(ps, 1e-4)
+    dom.layout_changed = True                 # particles removed: rebuild
+    assert dom.rebuild_due(ps, 1e-4)

@@ -79,14 +79,18 @@ class SnapshotWriter:
                 grp.attrs["step"] = step
                 for k, v in attrs.items():
                     grp.attrs[k] = v
+                # h5py skips the write of an empty selection, so a collective write
+                # would wait for ever on a rank that owns nothing: then every rank
+                # writes independently
+                collective = self.collective and min(counts) > 0
                 for k in SNAPSHOT_FIELDS:
                     data = np.asarray(fields[k])
                     dset = grp.create_dataset(k, shape=(total,) + data.shape[1:], dtype=data.dtype)
-                    if self.collective:
+                    if collective:
                         with dset.collective:
                             dset[offset:offset + n_local] = data
                     elif n_local:
-                        dset[...] = data
+                        dset[offset:offset + n_local] = data
         self.count += 1
 
     def write_summary(self, attrs: dict) -> None:

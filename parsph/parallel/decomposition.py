@@ -1,0 +1,72 @@
+"""Slab decomposition along x, with slab edges placed to balance particle counts."""
+
+from __future__ import annotations
+
+import numpy as np
+
+
+class SlabDecomposition:
+    """Rank r owns the particles with ``edges[r] <= x < edges[r + 1]``.
+
+    ``edges[0] = -inf`` and ``edges[-1] = +inf``, so every particle has an owner.
+    The communicator is a 1-D Cartesian one without periodicity: the left
+    neighbour of rank 0 and the right neighbour of the last rank are
+    ``MPI.PROC_NULL``.
+    """
+
+    def __init__(self, comm):
+        from mpi4py import MPI
+        self.world = comm
+        self.cart = comm.Create_cart([comm.Get_size()], periods=[False], reorder=False)
+        self.rank = self.cart.Get_rank()
+        self.size = self.cart.Get_size()
+        self.left, self.right = self.cart.Shift(0, 1)
+        self.isolated = self.left == MPI.PROC_NULL and self.right == MPI.PROC_NULL
+        self.edges = np.array([-np.inf] * self.size + [np.inf])
+        self.edges[1:-1] = 0.0
+
+    @property
+    def lower(self) -> float:
+        return float(self.edges[self.rank])
+
+    @property
+    def upper(self) -> float:
+        return float(self.edges[self.rank + 1])
+
+    def owner(self, x: np.ndarray) -> np.ndarray:
+        """Rank owning each x."""
+        return np.searchsorted(self.edges, x, side="right") - 1
+
+    def set_edges_from(self, x_all: np.ndarray) -> None:
+        """Edges at the count quantiles of ``x_all`` (every x of the balanced
+        particles, the same array on every rank): each slab gets N / size of
+        them, the edge half-way between the last of one slab and the first of
+        the next."""
+        n = len(x_all)
+        edges = np.array([-np.inf] * (self.size + 1))
+        edges[-1] = np.inf
+        if n:
+            xs = np.sort(x_all)
+            for r in range(1, self.size):
+                k = (n * r) // self.size
+                if k <= 0:
+                    edges[r] = xs[0] - 1.0
+                elif k >= n:
+                    edges[r] = xs[-1] + 1.0
+                else:
+                    edges[r] = 0.5 * (xs[k - 1] + xs[k])
+        self.edges = edges
+
+    def balance(self, x_owned: np.ndarray) -> None:
+        """Rebalance on the owned x of every rank (gathered to all)."""
+        self.set_edges_from(np.concatenate(self.cart.allgather(np.asarray(x_owned))))
+
+    def imbalance(self, n_owned: int) -> float:
+        """max / mean of the owned counts (1 is perfect; 1 when nothing is owned)."""
+        counts = np.array(self.cart.allgather(int(n_owned)), dtype=float)
+        mean = counts.mean()
+        return float(counts.max() / mean) if mean > 0 else 1.0
+
+    def narrowest_slab(self) -> float:
+        inner = np.diff(self.edges)[1:-1] if self.size > 2 else np.array([np.inf])
+        return float(inner.min())

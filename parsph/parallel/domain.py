@@ -1,0 +1,114 @@
+"""When to rebalance, migrate and rebuild halos: the parallel side of the time loop.
+
+Neighbour lists, halos and slab ownership are rebuilt together, at the start
+of a step, when the lists could otherwise miss a pair before the step ends:
+when the largest displacement since the last rebuild, plus what the fastest
+particle can cover in one more step, exceeds half the skin (LAMMPS's
+"neighbor every 1 check yes"), or when particles were added or removed. The
+test is reduced over all ranks, so every rank, and a serial run of the same
+case, rebuilds at the same steps: the neighbour order, and so every sum, is
+then the same however many ranks there are.
+"""
+
+from __future__ import annotations
+
+import time
+
+import numpy as np
+
+from ..config import CaseError
+from ..kernels import neighbours
+from ..particles import ParticleSet
+from .decomposition import SlabDecomposition
+from .halo import Halo
+from .migrate import migrate
+
+
+class Domain:
+    def __init__(self, comm, fluid_halo: float, wall_halo: float, skin: float,
+                 rebalance_threshold: float, log):
+        from mpi4py import MPI
+        self.MPI = MPI
+        self.dec = SlabDecomposition(comm)
+        self.fluid_halo = Halo(self.dec, fluid_halo)
+        self.wall_halo = Halo(self.dec, wall_halo)
+        self.skin = skin
+        self.threshold = rebalance_threshold
+        self.log = log
+        self.pos_at_build = None
+        self.layout_changed = True
+        self.walls_ready = False
+        self.rebuilds = 0
+        self.rebalances = 0
+        self.migrated = 0
+        self.seconds = 0.0
+        self.imbalance_history = []
+
+    # ------------------------------------------------------------------ start
+    def distribute(self, fluid: ParticleSet, walls: ParticleSet) -> None:
+        """Every rank built the whole scene: balance on the fluid and keep this
+        rank's share (no communication needed)."""
+        self.dec.set_edges_from(fluid.pos[: fluid.n_owned, 0])
+        for ps in (fluid, walls):
+            ps.keep_owned(self.dec.owner(ps.pos[: ps.n_owned, 0]) == self.dec.rank)
+        self._check_slabs()
+
+    def _check_slabs(self) -> None:
+        width = max(self.fluid_halo.width, self.wall_halo.width)
+        narrow = self.dec.narrowest_slab()
+        if narrow < width:
+            raise CaseError(
+                f"a slab is {narrow:.4g} m wide, narrower than the halo width {width:.4g} m: "
+                f"too many ranks ({self.dec.size}) for this scene; use fewer")
+
+    # ------------------------------------------------------------------ rebuilds
+    def rebuild_due(self, fluid: ParticleSet, dt_next: float) -> bool:
+        """Global: could a listed pair be missed before the end of the next step?"""
+        n = fluid.n_owned
+        local = 1.0 if self.layout_changed or self.pos_at_build is None else 0.0
+        if not local and n:
+            disp = np.sqrt(neighbours.max_displacement2(fluid.pos, self.pos_at_build, n))
+            vmax = float(np.sqrt((fluid.vel[:n] ** 2).sum(axis=1).max()))
+            if disp + 1.5 * vmax * dt_next > 0.5 * self.skin:
+                local = 1.0
+        return self.dec.cart.allreduce(local, op=self.MPI.MAX) > 0.0
+
+    def rebuild(self, fluid: ParticleSet, walls: ParticleSet, walls_move: bool,
+                arrange=None) -> None:
+        """Rebalance if needed, migrate, ``arrange(fluid)`` (the owned particles
+        only, e.g. a spatial sort), and rebuild the halos. Fixed walls keep their
+        halo until the slabs move."""
+        started = time.perf_counter()
+        imbalance = self.dec.imbalance(fluid.n_owned)
+        self.imbalance_history.append(imbalance)
+        rebalance = imbalance > 1.0 + self.threshold
+        if rebalance:
+            self.dec.balance(fluid.pos[: fluid.n_owned, 0])
+            self._check_slabs()
+            self.rebalances += 1
+        self.migrated += migrate(fluid, self.dec)
+        walls_changed = rebalance or walls_move or not self.walls_ready
+        if walls_changed:
+            self.migrated += migrate(walls, self.dec)
+        if rebalance:
+            after = self.dec.imbalance(fluid.n_owned)
+            self.log(f"rebalanced slabs: load imbalance {imbalance:.3f} -> {after:.3f}, "
+                     f"edges {np.array2string(self.dec.edges[1:-1], precision=4)}")
+        if arrange is not None:
+            arrange(fluid)
+        self.fluid_halo.build(fluid)
+        if walls_changed:
+            self.wall_halo.build(walls)
+            self.walls_ready = True
+        self.pos_at_build = fluid.pos[: fluid.n_owned].copy()
+        self.layout_changed = False
+        self.rebuilds += 1
+        self.seconds += time.perf_counter() - started
+
+    def refresh(self, fluid: ParticleSet) -> None:
+        self.fluid_halo.refresh(fluid)
+
+    @property
+    def comm_seconds(self) -> float:
+        """Wall time in rebuilds (balance, migration, halo builds) and halo refreshes."""
+        return self.seconds + self.fluid_halo.refresh_seconds

@@ -1,0 +1,89 @@
+"""Checks run inside ``mpirun -n 2`` by test_mpi.py: ``python mpi_checks.py NAME OUT``.
+
+Each check raises on failure; the guard turns that into an abort of the job,
+so pytest sees a non-zero exit instead of a hang.
+"""
+
+import sys
+from pathlib import Path
+
+import numpy as np
+from mpi4py import MPI
+
+sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
+
+from parsph.config import load_case  # noqa: E402
+from parsph.parallel import abort_on_error  # noqa: E402
+from parsph.simulation import Simulation  # noqa: E402
+
+ROOT = Path(__file__).resolve().parent.parent
+COMM = MPI.COMM_WORLD
+
+
+def dam_break(out, *overrides):
+    case = load_case(ROOT / "cases" / "dam_break.yaml",
+                     ["particles.dx=0.01", "output.progress=false", *overrides])
+    return Simulation(case, comm=COMM, output=out, log=lambda *a: None)
+
+
+def halo_exact(out):
+    """Halo copies equal their owners' values, and evaluating the rates leaves them alone."""
+    sim = dam_break(out, "time.end=0.05", "output.interval=0.05")
+    sim.run()
+    sim._rebuild()
+    f = sim.fluid
+    n = f.n_owned
+    assert f.n_halo > 0, "a 2-rank dam break has halo particles"
+    owned = COMM.allgather({int(i): (p.copy(), v.copy(), r) for i, p, v, r in
+                            zip(f.ids[:n], f.pos[:n], f.vel[:n], f.rho[:n])})
+    table = {k: v for d in owned for k, v in d.items()}
+    for k in range(n, len(f)):
+        p, v, r = table[int(f.ids[k])]
+        assert np.array_equal(f.pos[k], p) and np.array_equal(f.vel[k], v) and f.rho[k] == r
+    before = {name: getattr(f, name)[n:].copy() for name in f.FIELDS}
+    # a whole step with the halo refresh switched off: every kernel runs, and
+    # none may write a halo entry
+    refresh = sim.stepper.refresh_halo
+    sim.stepper.refresh_halo = lambda fluid: None
+    sim.stepper.start_step(f, halo_fresh=True)
+    sim.stepper.finish_step(f, 1e-5)
+    sim.stepper.refresh_halo = refresh
+    for name in f.FIELDS:
+        assert np.array_equal(getattr(f, name)[n:], before[name]), name
+    # refreshing puts the owners' new values in
+    sim.domain.refresh(f)
+    owned = COMM.allgather({int(i): p.copy() for i, p in zip(f.ids[:n], f.pos[:n])})
+    table = {k: v for d in owned for k, v in d.items()}
+    for k in range(n, len(f)):
+        assert np.array_equal(f.pos[k], table[int(f.ids[k])])
+
+
+def empty_rank(out):
+    """All particles on rank 0, none on rank 1: the run neither hangs nor crashes."""
+    sim = dam_break(out, "time.end=0.01", "output.interval=0.005", "parallel.rebalance=1e9")
+    dec = sim.domain.dec
+    dec.edges = np.array([-np.inf, 1e3, np.inf])   # rank 1 owns the air beyond x = 1000 m
+    sim.domain.layout_changed = True
+    sim.domain.walls_ready = False
+    sim._rebuild()
+    if COMM.Get_rank() == 1:
+        assert sim.fluid.n_owned == 0 and sim.walls.n_owned == 0
+    summary = sim.run()
+    assert summary.steps > 0
+
+
+def failing_rank(out):
+    """An exception on rank 1 only must abort both ranks."""
+    if COMM.Get_rank() == 1:
+        raise RuntimeError("deliberate failure on rank 1")
+    COMM.Barrier()   # rank 0 would wait here for ever without the abort
+
+
+CHECKS = {"halo_exact": halo_exact, "empty_rank": empty_rank, "failing_rank": failing_rank}
+
+if __name__ == "__main__":
+    with abort_on_error(COMM):
+        CHECKS[sys.argv[1]](sys.argv[2])
+    COMM.Barrier()
+    if COMM.Get_rank() == 0:
+        print(f"check {sys.argv[1]} passed")

@@ -1,0 +1,105 @@
+"""Runs under ``mpirun -n 2``: the same answers, bit for bit, as one rank."""
+
+import os
+import shutil
+import signal
+import subprocess
+import sys
+
+import h5py
+import numpy as np
+import pytest
+
+from conftest import CASES, ROOT, run_cli
+from parsph.io import read_snapshot, snapshot_names
+
+pytestmark = [pytest.mark.mpi,
+              pytest.mark.skipif(shutil.which("mpirun") is None, reason="no mpirun")]
+
+MPI_ENV = {"OMPI_ALLOW_RUN_AS_ROOT": "1", "OMPI_ALLOW_RUN_AS_ROOT_CONFIRM": "1",
+           "OMPI_MCA_rmaps_base_oversubscribe": "1", "NUMBA_NUM_THREADS": "1"}
+
+
+def mpirun(*args, n=2, timeout=600):
+    """``mpirun -n N python ARGS`` with a timeout that kills the whole job."""
+    env = dict(os.environ, **MPI_ENV)
+    cmd = ["mpirun", "-n", str(n), "--oversubscribe", "-x", "NUMBA_NUM_THREADS",
+           sys.executable, *map(str, args)]
+    proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+                            env=env, start_new_session=True)
+    try:
+        out, err = proc.communicate(timeout=timeout)
+    except subprocess.TimeoutExpired:
+        os.killpg(proc.pid, signal.SIGKILL)
+        proc.communicate()
+        pytest.fail(f"mpirun did not finish within {timeout} s: {' '.join(cmd)}")
+    return subprocess.CompletedProcess(cmd, proc.returncode, out, err)
+
+
+def assert_identical(serial, parallel):
+    names = snapshot_names(serial)
+    assert names == snapshot_names(parallel) and len(names) > 1
+    for name in names:
+        a, b = read_snapshot(serial, name), read_snapshot(parallel, name)
+        assert a["time"] == b["time"] and a["step"] == b["step"]
+        for key in ("id", "position", "velocity", "density", "pressure", "mass", "kind"):
+            assert np.array_equal(a[key], b[key]), f"{name}/{key} differs"
+
+
+def run_both(tmp_path, case, *overrides):
+    args = [case]
+    for o in overrides:
+        args += ["--set", o]
+    serial, parallel = tmp_path / "serial.h5", tmp_path / "parallel.h5"
+    r1 = run_cli(*args, "--output", serial)
+    assert r1.returncode == 0, r1.stderr
+    r2 = mpirun("-m", "parsph", *args, "--output", parallel)
+    assert r2.returncode == 0, r2.stderr
+    return serial, parallel, r2
+
+
+def test_dam_break_bitwise_and_migration(tmp_path):
+    # water crosses the slab edge, the slabs are rebalanced, particles migrate
+    serial, parallel, r = run_both(tmp_path, CASES / "dam_break.yaml", "particles.dx=0.01",
+                                   "time.end=0.3", "output.interval=0.05")
+    assert_identical(serial, parallel)
+    with h5py.File(parallel, "r") as f:
+        assert f.attrs["ranks"] == 2
+        s = f["summary"].attrs
+        assert s["migrated"] > 100 and s["rebalances"] >= 1
+    # every particle exactly once at every time
+    first = read_snapshot(parallel, 0)
+    for name in snapshot_names(parallel):
+        snap = read_snapshot(parallel, name)
+        assert len(np.unique(snap["id"])) == len(snap["id"])
+        np.testing.assert_array_equal(np.sort(snap["id"]), np.sort(first["id"]))
+    assert "rebalanced slabs" in r.stdout
+
+
+def test_still_water_dummy_walls_bitwise(tmp_path):
+    serial, parallel, _ = run_both(tmp_path, CASES / "still_water.yaml", "particles.dx=0.02",
+                                   "time.end=0.1", "output.interval=0.05")
+    assert_identical(serial, parallel)
+
+
+@pytest.mark.parametrize("check", ["halo_exact", "empty_rank"])
+def test_checks(tmp_path, check):
+    r = mpirun(ROOT / "tests" / "mpi_checks.py", check, tmp_path / "out.h5", timeout=150)
+    assert r.returncode == 0, r.stdout + r.stderr
+    assert f"check {check} passed" in r.stdout
+
+
+def test_failure_on_one_rank_aborts_the_job(tmp_path):
+    r = mpirun(ROOT / "tests" / "mpi_checks.py", "failing_rank", tmp_path / "out.h5",
+               timeout=120)
+    assert r.returncode != 0
+    assert "deliberate failure on rank 1" in r.stderr
+    assert "aborting all ranks" in r.stderr
+
+
+def test_case_error_under_mpi_is_one_line(tmp_path):
+    r = mpirun("-m", "parsph", CASES / "dam_break.yaml", "--set", "time.dt=1e-4",
+               "--output", tmp_path / "x.h5", timeout=120)
+    assert r.returncode == 2
+    assert r.stderr.count("parsph: error: time.dt") == 1
+    assert not (tmp_path / "x.h5").exists()
