@@ -10,8 +10,9 @@ export OMPI_MCA_rmaps_base_oversubscribe := 1
 setup:
 	@bash scripts/setup.sh
 
+# the main job: the dam break on 2 ranks, one numba thread each
 run: setup
-	$(VENV)/bin/parsph cases/dam_break.yaml --output dam_break.h5
+	mpirun -n 2 --oversubscribe -x NUMBA_NUM_THREADS=1 $(VENV)/bin/parsph cases/dam_break.yaml --output dam_break.h5
 
 test: setup
 	$(PY) -m pytest -q

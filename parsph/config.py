@@ -38,8 +38,10 @@ def _spec(default, kind, doc, **rules):
 
 def number(default=dataclasses.MISSING, doc="", *, gt=None, ge=None, lt=None, le=None,
            auto=False, integer=False):
-    """A real number (or ``auto`` where allowed) with optional bounds."""
-    return _spec(default, "number", doc, gt=gt, ge=ge, lt=lt, le=le, auto=auto, integer=integer)
+    """A real number (or ``auto`` where allowed) with optional bounds; a default of
+    None makes the number optional."""
+    return _spec(default, "number", doc, gt=gt, ge=ge, lt=lt, le=le, auto=auto, integer=integer,
+                 nullable=default is None)
 
 
 def text(default=dataclasses.MISSING, doc="", *, choices=None):
@@ -56,13 +58,18 @@ def interval(default=dataclasses.MISSING, doc="", *, optional=False):
     return _spec(default, "interval", doc, optional=optional)
 
 
-def point(default=dataclasses.MISSING, doc=""):
-    """A point [x, y] in metres."""
-    return _spec(default, "point", doc)
+def point(default=dataclasses.MISSING, doc="", *, optional=False):
+    """A point [x, y] (or a vector), finite."""
+    return _spec(default, "point", doc, optional=optional)
 
 
 def section(cls, doc=""):
     return field(default_factory=cls, metadata={"kind": "section", "doc": doc, "cls": cls})
+
+
+def named(cls, doc=""):
+    """A mapping of user-chosen names to entries, each validated as ``cls``."""
+    return field(default_factory=dict, metadata={"kind": "named", "doc": doc, "cls": cls})
 
 
 def items(cls, doc="", *, min_items=0):
@@ -136,14 +143,38 @@ class BoundaryConfig:
 @dataclass(frozen=True)
 class WallConfig:
     start: tuple = point(doc="first end of the wall, [x, y] m")
-    end: tuple = point(doc="second end of the wall, [x, y] m")
+    end: typing.Optional[tuple] = point(
+        None, "second end of the wall, [x, y] m (or give angle and length)", optional=True)
+    angle: typing.Optional[float] = number(
+        None, "direction from start, degrees anticlockwise from +x (with length)",
+        ge=-360.0, le=360.0)
+    length: typing.Optional[float] = number(None, "length from start, m (with angle)", gt=0.0)
+    side: str = text("auto", "side of the wall the water is on, looking from start to end: "
+                     "'left', 'right', or 'auto' (towards the middle of the water)",
+                     choices=("auto", "left", "right"))
+    motion: str = text("", "name of an entry of 'motions' that moves this wall; empty = fixed")
     name: str = text("", "label for messages and output")
+
+
+@dataclass(frozen=True)
+class MotionConfig:
+    kind: str = text(dataclasses.MISSING, "'constant' (velocity for a duration, then rest) or "
+                     "'sine' (amplitude sin(2 pi frequency t))", choices=("constant", "sine"))
+    velocity: tuple = point((0.0, 0.0), "constant: the velocity [u, v], m/s")
+    start: float = number(0.0, "constant: when the motion starts, s", ge=0.0)
+    duration: float = number(1e30, "constant: how long it lasts, s", gt=0.0)
+    amplitude: tuple = point((0.0, 0.0), "sine: velocity amplitude [A_u, A_v], m/s")
+    frequency: float = number(1.0, "sine: frequency f, Hz", gt=0.0)
+    ramp: float = number(0.0, "sine: the amplitude grows linearly over this time, s; 0 = off",
+                         ge=0.0)
 
 
 @dataclass(frozen=True)
 class FluidBlockConfig:
     x: tuple = interval(doc="[x_min, x_max] of the water block, m")
     y: tuple = interval(doc="[y_min, y_max] of the water block, m")
+    hump_height: float = number(0.0, "height of a half-sine hump on the block's top, m", ge=0.0)
+    hump_x: typing.Optional[tuple] = interval(None, "[start, end] of the hump, m", optional=True)
     name: str = text("", "label for messages")
 
 
@@ -181,6 +212,7 @@ class CaseConfig:
     physics: PhysicsConfig = section(PhysicsConfig)
     boundary: BoundaryConfig = section(BoundaryConfig)
     walls: list = items(WallConfig, "straight walls of boundary particles")
+    motions: dict = named(MotionConfig, "prescribed wall motions, by name")
     fluid: list = items(FluidBlockConfig, "rectangular blocks of water", min_items=1)
     domain: DomainConfig = section(DomainConfig)
     output: OutputConfig = section(OutputConfig)
@@ -207,6 +239,8 @@ def _real(value, where):
 def _parse_number(meta, value, where):
     if meta["auto"] and value == AUTO:
         return AUTO
+    if value is None and meta.get("nullable"):
+        return None
     if isinstance(value, str) and _DECIMAL.match(value.strip()):
         value = float(value)  # YAML 1.1 reads 1e-4 (no dot) as text
     if isinstance(value, str) or isinstance(value, bool) or not isinstance(value, (int, float)):
@@ -263,6 +297,10 @@ def _parse_field(meta, value, where):
         return (a, b)
     if kind == "section":
         return _build(meta["cls"], value, where)
+    if kind == "named":
+        if not isinstance(value, dict):
+            raise CaseError(f"{where} = {_show(value)}: expected a mapping of names to entries")
+        return {str(k): _build(meta["cls"], v, f"{where}.{k}") for k, v in value.items()}
     if kind == "items":
         if not isinstance(value, list):
             raise CaseError(f"{where} = {_show(value)}: expected a list")
@@ -352,9 +390,31 @@ def load_raw(path) -> dict:
     return data
 
 
+def _resolve_walls(case: CaseConfig) -> CaseConfig:
+    """Walls given by angle and length get their end; motions must exist."""
+    walls = []
+    for k, w in enumerate(case.walls):
+        given = (w.angle is not None, w.length is not None)
+        if w.end is None:
+            if not all(given):
+                raise CaseError(f"walls[{k}].end: missing; give end, or angle and length")
+            a = math.radians(w.angle)
+            w = dataclasses.replace(w, end=(w.start[0] + w.length * math.cos(a),
+                                            w.start[1] + w.length * math.sin(a)))
+        elif any(given):
+            raise CaseError(f"walls[{k}].end = {list(w.end)}: give end, or angle and length, "
+                            "not both")
+        if w.motion and w.motion not in case.motions:
+            allowed = ", ".join(case.motions) or "none are defined"
+            raise CaseError(f"walls[{k}].motion = {w.motion!r}: no such entry in motions "
+                            f"({allowed})")
+        walls.append(w)
+    return dataclasses.replace(case, walls=walls)
+
+
 def parse_case(data: dict) -> CaseConfig:
     """Validate a raw mapping into a :class:`CaseConfig` (types, ranges, geometry)."""
-    case = _build(CaseConfig, data, "")
+    case = _resolve_walls(_build(CaseConfig, data, ""))
     check_geometry(case)
     return case
 
@@ -382,28 +442,6 @@ def to_yaml(case) -> str:
 
 
 # --------------------------------------------------------------------------- geometry
-
-def _segment_crosses_box(p, q, box_x, box_y):
-    """True when segment p-q passes through the open interior of the box
-    (Liang-Barsky clipping against the box shrunk by a relative epsilon)."""
-    eps = 1e-9 * max(box_x[1] - box_x[0], box_y[1] - box_y[0])
-    lo_x, hi_x = box_x[0] + eps, box_x[1] - eps
-    lo_y, hi_y = box_y[0] + eps, box_y[1] - eps
-    t0, t1 = 0.0, 1.0
-    dx, dy = q[0] - p[0], q[1] - p[1]
-    for d, lo, hi, s in ((dx, lo_x, hi_x, p[0]), (dy, lo_y, hi_y, p[1])):
-        if d == 0.0:
-            if s <= lo or s >= hi:
-                return False
-            continue
-        a, b = (lo - s) / d, (hi - s) / d
-        if a > b:
-            a, b = b, a
-        t0, t1 = max(t0, a), min(t1, b)
-        if t0 >= t1:
-            return False
-    return True
-
 
 def _label(kind, index, item):
     return f"{kind}[{index}]" + (f" ({item.name})" if item.name else "")
@@ -435,6 +473,13 @@ def check_geometry(case: CaseConfig) -> None:
             if hi - lo < dx:
                 raise CaseError(f"particles.dx = {dx:g}: larger than {_label('fluid', k, block)}, "
                                 f"whose {axis} extent is {hi - lo:g} m; use dx <= {hi - lo:g}")
+    for k, block in enumerate(case.fluid):
+        if block.hump_height > 0.0:
+            if block.hump_x is None:
+                raise CaseError(f"fluid[{k}].hump_x: missing; a hump needs its [start, end]")
+            if block.hump_x[0] < block.x[0] or block.hump_x[1] > block.x[1]:
+                raise CaseError(f"fluid[{k}].hump_x = {list(block.hump_x)}: must lie within "
+                                f"fluid[{k}].x = {list(block.x)}")
     for k, wall in enumerate(case.walls):
         length = math.dist(wall.start, wall.end)
         if length < spacing:
@@ -449,11 +494,6 @@ def check_geometry(case: CaseConfig) -> None:
                 raise CaseError(
                     f"fluid[{k}] = x {list(block.x)}, y {list(block.y)}: water outside the walls, "
                     f"which span x [{wx[0]:g}, {wx[1]:g}] and start at y = {wy_min:g}")
-            for j, wall in enumerate(case.walls):
-                if _segment_crosses_box(wall.start, wall.end, block.x, block.y):
-                    raise CaseError(f"{_label('fluid', k, block)}: water on both sides of "
-                                    f"{_label('walls', j, wall)} from {list(wall.start)} "
-                                    f"to {list(wall.end)}")
     dom = case.domain
     for k, block in enumerate(case.fluid):
         for axis in ("x", "y"):
@@ -477,6 +517,9 @@ def describe_schema() -> str:
             elif meta["kind"] == "items":
                 lines.append(f"{key}: list of entries ({meta['doc']}), each with:")
                 walk(meta["cls"], key + "[i].")
+            elif meta["kind"] == "named":
+                lines.append(f"{key}: mapping of names to entries ({meta['doc']}), each with:")
+                walk(meta["cls"], key + ".NAME.")
             else:
                 if f.default is not dataclasses.MISSING:
                     default = _show(f.default)

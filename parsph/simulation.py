@@ -241,7 +241,7 @@ class Simulation:
             if dt is None:
                 dt = stable_dt(self.par, self.rates, self.fluid.n_owned, case.time.cfl,
                                case.time.force_factor)
-                dt = self.comm.allreduce(dt, op=_mpi_min())
+                dt = _global_min(self.comm, dt)
                 if not math.isfinite(dt):  # no fluid left anywhere
                     dt = min(next_out * interval, t_end) - self.t
             t_target = min(next_out * interval, t_end)
@@ -282,6 +282,9 @@ class Simulation:
         return s
 
 
-def _mpi_min():
+def _global_min(comm, value: float) -> float:
+    """Exact minimum over ranks (buffer-based, no pickling)."""
     from mpi4py import MPI
-    return MPI.MIN
+    buf = np.array([value])
+    comm.Allreduce(MPI.IN_PLACE, buf, op=MPI.MIN)
+    return float(buf[0])

@@ -71,7 +71,9 @@ class Domain:
             vmax = float(np.sqrt((fluid.vel[:n] ** 2).sum(axis=1).max()))
             if disp + 1.5 * vmax * dt_next > 0.5 * self.skin:
                 local = 1.0
-        return self.dec.cart.allreduce(local, op=self.MPI.MAX) > 0.0
+        flag = np.array([local])
+        self.dec.cart.Allreduce(self.MPI.IN_PLACE, flag, op=self.MPI.MAX)
+        return flag[0] > 0.0
 
     def rebuild(self, fluid: ParticleSet, walls: ParticleSet, walls_move: bool,
                 arrange=None) -> None:

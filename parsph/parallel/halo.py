@@ -19,9 +19,6 @@ import numpy as np
 
 from ..particles import ParticleSet
 
-REFRESHED = ("pos", "vel", "rho")
-
-
 class Halo:
     def __init__(self, decomposition, width: float):
         self.dec = decomposition
@@ -77,10 +74,14 @@ class Halo:
         started = time.perf_counter()
         n = particles.n_owned
         lo, hi = n, n + self.n_from_left
-        for f in REFRESHED:
-            arr = getattr(particles, f)
-            a, b = self._exchange(arr[self.send_left], arr[self.send_right],
-                                  self.n_from_left, self.n_from_right)
-            arr[lo:hi] = a
-            arr[hi:] = b
+        # one message each way: rows of (x, y, vx, vy, rho)
+        def pack(index):
+            return np.column_stack([particles.pos[index], particles.vel[index],
+                                    particles.rho[index]])
+        a, b = self._exchange(pack(self.send_left), pack(self.send_right),
+                              self.n_from_left, self.n_from_right)
+        for rows, sl in ((a, slice(lo, hi)), (b, slice(hi, len(particles)))):
+            particles.pos[sl] = rows[:, 0:2]
+            particles.vel[sl] = rows[:, 2:4]
+            particles.rho[sl] = rows[:, 4]
         self.refresh_seconds += time.perf_counter() - started

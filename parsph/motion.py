@@ -1,0 +1,77 @@
+"""Prescribed wall motions: velocity as a function of time, and its exact integral.
+
+Each motion gives, at time t, the displacement of its walls from where they
+start, their velocity and their acceleration (the last for dummy walls, whose
+pressure feels g - a_w, Adami et al. 2012). Positions are the exact integral
+of the velocity, not a time-stepped one.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+
+class ConstantMotion:
+    """Velocity ``u`` from ``start`` for ``duration`` seconds, at rest before and after
+    (the wave maker's plate). The start and stop are impulsive: a = 0 in between."""
+
+    def __init__(self, velocity, start: float, duration: float):
+        self.u = np.asarray(velocity, dtype=float)
+        self.start = start
+        self.duration = duration
+
+    def _moving_time(self, t: float) -> float:
+        return min(max(t - self.start, 0.0), self.duration)
+
+    def displacement(self, t: float) -> np.ndarray:
+        return self.u * self._moving_time(t)
+
+    def velocity(self, t: float) -> np.ndarray:
+        moving = self.start <= t < self.start + self.duration
+        return self.u.copy() if moving else np.zeros(2)
+
+    def acceleration(self, t: float) -> np.ndarray:
+        return np.zeros(2)
+
+
+class SineMotion:
+    """u(t) = A r(t) sin(2 pi f t), with an optional linear start ramp
+    r(t) = min(t / ramp, 1) (off when ramp = 0): the sloshing tank."""
+
+    def __init__(self, amplitude, frequency: float, ramp: float):
+        self.a = np.asarray(amplitude, dtype=float)
+        self.w = 2.0 * math.pi * frequency
+        self.ramp = ramp
+
+    def _shape(self, t: float):
+        """(integral of r sin(w s) ds from 0 to t, r sin(w t), d/dt of that)."""
+        w, tr = self.w, self.ramp
+        if tr <= 0.0 or t >= tr:
+            base = 0.0
+            t0 = 0.0
+            if tr > 0.0:
+                base = (math.sin(w * tr) / w ** 2 - tr * math.cos(w * tr) / w) / tr
+                t0 = tr
+            integral = base + (math.cos(w * t0) - math.cos(w * t)) / w
+            return integral, math.sin(w * t), w * math.cos(w * t)
+        # inside the ramp: int (s / tr) sin(w s) ds = (sin(w t) / w^2 - t cos(w t) / w) / tr
+        integral = (math.sin(w * t) / w ** 2 - t * math.cos(w * t) / w) / tr
+        return integral, t / tr * math.sin(w * t), (math.sin(w * t) + t * w * math.cos(w * t)) / tr
+
+    def displacement(self, t: float) -> np.ndarray:
+        return self.a * self._shape(t)[0]
+
+    def velocity(self, t: float) -> np.ndarray:
+        return self.a * self._shape(t)[1]
+
+    def acceleration(self, t: float) -> np.ndarray:
+        return self.a * self._shape(t)[2]
+
+
+def make_motion(cfg):
+    """A motion object from its validated case section."""
+    if cfg.kind == "constant":
+        return ConstantMotion(cfg.velocity, cfg.start, cfg.duration)
+    return SineMotion(cfg.amplitude, cfg.frequency, cfg.ramp)

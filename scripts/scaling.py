@@ -1,0 +1,68 @@
+#!/usr/bin/env python
+"""Wall time of the dam break on 1 and 2 ranks, at the paper's resolution and 4x the particles.
+
+    python scripts/scaling.py [--end 0.15] [--record]
+
+Each run is ``[mpirun -n R] parsph cases/dam_break.yaml`` with one numba
+thread per rank; the table gives wall seconds (compile excluded: the first
+step is left out), the parallel efficiency T1 / (2 T2), the share of rank 0's
+time spent communicating (rebalance, migration, halo build and refresh) and
+the load imbalance (max / mean fluid particles per rank, over the rebuilds).
+Set OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 when root.
+"""
+
+import argparse
+import os
+import subprocess
+import sys
+import tempfile
+from pathlib import Path
+
+import h5py
+
+ROOT = Path(__file__).resolve().parent.parent
+
+
+def run(ranks, dx, end, out):
+    env = dict(os.environ, NUMBA_NUM_THREADS="1", OMPI_ALLOW_RUN_AS_ROOT="1",
+               OMPI_ALLOW_RUN_AS_ROOT_CONFIRM="1")
+    cmd = [sys.executable, "-m", "parsph", str(ROOT / "cases" / "dam_break.yaml"),
+           "--set", f"particles.dx={dx}", "--set", f"time.end={end}",
+           "--set", f"output.interval={end}", "--set", "output.progress=false",
+           "--output", str(out)]
+    if ranks > 1:
+        cmd = ["mpirun", "-n", str(ranks), "--oversubscribe", "-x", "NUMBA_NUM_THREADS"] + cmd
+    subprocess.run(cmd, check=True, env=env, stdout=subprocess.DEVNULL)
+    with h5py.File(out, "r") as f:
+        return dict(f["summary"].attrs)
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--end", type=float, default=0.15)
+    ap.add_argument("--record", action="store_true", help="write scripts/results/scaling.txt")
+    args = ap.parse_args()
+    tmp = Path(tempfile.mkdtemp(prefix="parsph-scaling-"))
+    lines = [f"# dam break, {args.end:g} s simulated, one numba thread per rank",
+             f"{'dx':>7} {'particles':>9} {'ranks':>5} {'steps':>6} {'wall_s':>8} "
+             f"{'efficiency':>10} {'comm_%':>7} {'imbalance mean/max':>19}"]
+    for dx in (0.005, 0.0025):
+        base = None
+        for ranks in (1, 2):
+            s = run(ranks, dx, args.end, tmp / f"r{ranks}_{dx}.h5")
+            loop = s["wall_seconds"] - s["first_step_seconds"]
+            base = base or loop
+            eff = base / (ranks * loop)
+            comm = 100 * s["comm_seconds"] / s["wall_seconds"]
+            lines.append(f"{dx:7.4f} {s['particles']:9d} {ranks:5d} {s['steps']:6d} "
+                         f"{loop:8.2f} {eff:10.2f} {comm:7.1f} "
+                         f"{s['imbalance_mean']:9.3f}/{s['imbalance_max']:.3f}")
+            print(lines[-1], flush=True)
+    text = "\n".join(lines)
+    if args.record:
+        (ROOT / "scripts" / "results" / "scaling.txt").write_text(text + "\n")
+    print(text)
+
+
+if __name__ == "__main__":
+    main()
