@@ -106,3 +106,46 @@ def displacement(first: dict, later: dict) -> np.ndarray:
     ids = first["id"][fluid]
     idx = np.searchsorted(later["id"], ids)
     return np.linalg.norm(later["position"][idx] - first["position"][fluid], axis=1)
+
+
+def surface_elevation(snapshot: dict, x: float, half_width: float, radius: float) -> float:
+    """Free-surface height at ``x``: the top of the bulk fluid (see
+    :func:`bulk_mask`) among particles within ``half_width`` of x, NaN if none."""
+    fluid = snapshot["kind"] == FLUID
+    pos = snapshot["position"][fluid]
+    pos = pos[bulk_mask(pos, radius)]
+    near = np.abs(pos[:, 0] - x) < half_width
+    return float(pos[near, 1].max()) if near.any() else float("nan")
+
+
+def wall_displacement(snapshot: dict, first: dict) -> np.ndarray:
+    """Mean displacement of the moving wall particles since ``first`` (both sorted
+    by id), zero when nothing moves: the frame of a moving tank."""
+    moving = first["kind"] == 2
+    if not moving.any():
+        return np.zeros(2)
+    return (snapshot["position"][moving] - first["position"][moving]).mean(axis=0)
+
+
+def penetrations(path, name) -> int:
+    """Fluid particles of a snapshot that are behind a wall line (on the dry
+    side, within the wall's length), the walls where their motions have them."""
+    import yaml
+
+    from .config import parse_case
+    from .io import read_attrs, read_snapshot
+    from .motion import make_motion
+    from .scene import behind_walls
+    import dataclasses
+
+    case = parse_case(yaml.safe_load(read_attrs(path)["case"]))
+    snap = read_snapshot(path, name)
+    t = float(snap["time"])
+    walls = []
+    for w in case.walls:
+        shift = make_motion(case.motions[w.motion]).displacement(t) if w.motion else np.zeros(2)
+        walls.append(dataclasses.replace(w, start=tuple(np.add(w.start, shift)),
+                                         end=tuple(np.add(w.end, shift))))
+    moved = dataclasses.replace(case, walls=walls)
+    fluid = snap["position"][snap["kind"] == FLUID]
+    return int(behind_walls(fluid, moved, 0.0).sum())

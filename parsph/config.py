@@ -399,8 +399,10 @@ def _resolve_walls(case: CaseConfig) -> CaseConfig:
             if not all(given):
                 raise CaseError(f"walls[{k}].end: missing; give end, or angle and length")
             a = math.radians(w.angle)
+            # the resolved case holds the end point only
             w = dataclasses.replace(w, end=(w.start[0] + w.length * math.cos(a),
-                                            w.start[1] + w.length * math.sin(a)))
+                                            w.start[1] + w.length * math.sin(a)),
+                                    angle=None, length=None)
         elif any(given):
             raise CaseError(f"walls[{k}].end = {list(w.end)}: give end, or angle and length, "
                             "not both")
@@ -433,6 +435,8 @@ def to_dict(case) -> dict:
             return {f.name: plain(getattr(v, f.name)) for f in dataclasses.fields(v)}
         if isinstance(v, (list, tuple)):
             return [plain(x) for x in v]
+        if isinstance(v, dict):
+            return {k: plain(x) for k, x in v.items()}
         return v
     return plain(case)
 

@@ -217,18 +217,21 @@ class PredictorCorrector:
     the rates are about to read neighbours' values.
     """
 
-    def __init__(self, rates_: Rates, refresh_halo):
+    def __init__(self, rates_: Rates, refresh_halo, move_walls=None):
         self.rates = rates_
         self.refresh_halo = refresh_halo
+        self.move_walls = move_walls
 
-    def start_step(self, fluid: ParticleSet, halo_fresh: bool = False) -> None:
+    def start_step(self, fluid: ParticleSet, t: float = 0.0, halo_fresh: bool = False) -> None:
         """Rates at t^n (they also set the step length)."""
         if not halo_fresh:
             self.refresh_halo(fluid)
+        if self.move_walls is not None:
+            self.move_walls(t)
         self.rates.evaluate(fluid)
 
-    def finish_step(self, fluid: ParticleSet, dt: float) -> None:
-        """Predict, re-evaluate at the half step, correct."""
+    def finish_step(self, fluid: ParticleSet, dt: float, t: float = 0.0) -> None:
+        """Predict, re-evaluate at the half step (walls where they are then), correct."""
         n = fluid.n_owned
         r = self.rates
         pos0 = fluid.pos[:n].copy()
@@ -237,6 +240,8 @@ class PredictorCorrector:
         stepping.predict(n, 0.5 * dt, pos0, vel0, rho0, r.acc, r.drho_dt,
                          fluid.pos, fluid.vel, fluid.rho)
         self.refresh_halo(fluid)
+        if self.move_walls is not None:
+            self.move_walls(t + 0.5 * dt)
         r.evaluate(fluid)
         stepping.correct(n, dt, pos0, vel0, rho0, r.acc, r.drho_dt,
                          fluid.pos, fluid.vel, fluid.rho)

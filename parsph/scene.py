@@ -13,7 +13,7 @@ import numpy as np
 from .config import AUTO, CaseConfig, CaseError, wall_spacing
 from .kernels.eos import density_from_pressure
 from .kernels.smoothing import KERNELS, SUPPORT
-from .particles import FLUID, FIXED_WALL, ParticleSet
+from .particles import FIXED_WALL, FLUID, MOVING_WALL, ParticleSet
 
 
 @dataclass(frozen=True)
@@ -52,8 +52,9 @@ class Parameters:
 
 
 def water_depth(case: CaseConfig) -> float:
-    """Height of the water's top above the lowest wall (or the water's bottom)."""
-    top = max(b.y[1] for b in case.fluid)
+    """Height of the water's top (a hump's crest included) above the lowest wall
+    (or the water's bottom)."""
+    top = max(b.y[1] + b.hump_height for b in case.fluid)
     if case.walls:
         bottom = min(min(w.start[1], w.end[1]) for w in case.walls)
     else:
@@ -97,14 +98,22 @@ def build_fluid(case: CaseConfig, par: Parameters, first_id: int = 0) -> Particl
     carries the volume dx^2: m = rho dx^2.
     """
     blocks = []
-    for b in case.fluid:
-        xs, ys = np.meshgrid(lattice(*b.x, par.dx), lattice(*b.y, par.dx), indexing="xy")
-        blocks.append(np.column_stack([xs.ravel(), ys.ravel()]))
+    for k, b in enumerate(case.fluid):
+        top = b.y[1] + b.hump_height
+        xs, ys = np.meshgrid(lattice(*b.x, par.dx), lattice(b.y[0], top, par.dx), indexing="xy")
+        p = np.column_stack([xs.ravel(), ys.ravel()])
+        p = p[p[:, 1] < surface_height(b, p[:, 0])]
+        # water fills what is in front of the walls, half a spacing clear of them
+        p = p[~behind_walls(p, case, 0.5 * par.dx * (1.0 - 1e-9))]
+        if len(p) == 0:
+            raise CaseError(f"fluid[{k}] = x {list(b.x)}, y {list(b.y)}: no water left: "
+                            "it is all behind (or within dx / 2 of) the walls")
+        blocks.append(p)
     pos = np.concatenate(blocks) if blocks else np.empty((0, 2))
     surface = np.full(len(pos), -np.inf)
     for b in case.fluid:
         inside = (pos[:, 0] >= b.x[0]) & (pos[:, 0] <= b.x[1])
-        surface[inside] = np.maximum(surface[inside], b.y[1])
+        surface[inside] = np.maximum(surface[inside], surface_height(b, pos[inside, 0]))
     p = par.rho0 * par.gravity * (surface - pos[:, 1])
     rho = np.array([density_from_pressure(pi, par.rho0, par.c0, par.gamma) for pi in p])
     mass = rho * par.dx * par.dx
@@ -114,12 +123,45 @@ def build_fluid(case: CaseConfig, par: Parameters, first_id: int = 0) -> Particl
 
 
 def _inward_normal(w, fluid_centre):
+    """Unit normal of the wall pointing to its water side: ``side`` left or right
+    of start -> end, or (auto) towards the middle of the water."""
     a, b = np.array(w.start), np.array(w.end)
     tangent = (b - a) / np.linalg.norm(b - a)
-    normal = np.array([-tangent[1], tangent[0]])
-    if np.dot(fluid_centre - 0.5 * (a + b), normal) < 0.0:
-        normal = -normal
-    return normal
+    left = np.array([-tangent[1], tangent[0]])
+    if w.side == "left":
+        return left
+    if w.side == "right":
+        return -left
+    return left if np.dot(fluid_centre - 0.5 * (a + b), left) >= 0.0 else -left
+
+
+def water_centre(case: CaseConfig) -> np.ndarray:
+    return np.mean([[np.mean(b.x), np.mean(b.y)] for b in case.fluid], axis=0)
+
+
+def surface_height(block, x: np.ndarray) -> np.ndarray:
+    """Top of a water block at x: its y_max, plus the half-sine hump
+    h sin(pi (x - x1) / (x2 - x1)) over [x1, x2] (seed paper, scene 2)."""
+    top = np.full(np.shape(x), block.y[1], dtype=float)
+    if block.hump_height > 0.0:
+        x1, x2 = block.hump_x
+        inside = (x >= x1) & (x <= x2)
+        top[inside] += block.hump_height * np.sin(np.pi * (x[inside] - x1) / (x2 - x1))
+    return top
+
+
+def behind_walls(pos: np.ndarray, case: CaseConfig, clearance: float) -> np.ndarray:
+    """True for points closer than ``clearance`` to a wall's water side, or behind
+    it, within the wall's length: where no water particle may be."""
+    out = np.zeros(len(pos), dtype=bool)
+    centre = water_centre(case)
+    for w in case.walls:
+        a, b = np.array(w.start), np.array(w.end)
+        ab = b - a
+        t = (pos - a) @ ab / (ab @ ab)
+        d = (pos - a) @ _inward_normal(w, centre)
+        out |= (t >= 0.0) & (t <= 1.0) & (d < clearance)
+    return out
 
 
 def _wall_line(w, spacing, fluid_centre):
@@ -184,8 +226,7 @@ def build_walls(case: CaseConfig, par: Parameters, first_id: int,
     """Wall particles: one row along each wall line (Lennard-Jones walls) or
     ``wall_layers`` layers behind it (dummy walls). Particles closer than half
     the spacing to one already placed (shared corners) are dropped."""
-    centre = (fluid.pos.mean(axis=0) if fluid is not None and len(fluid)
-              else np.mean([[np.mean(b.x), np.mean(b.y)] for b in case.fluid], axis=0))
+    centre = water_centre(case)
     if par.boundary == "lennard_jones":
         points = [_wall_line(w, par.wall_spacing, centre) for w in case.walls]
     else:
@@ -193,17 +234,22 @@ def build_walls(case: CaseConfig, par: Parameters, first_id: int,
                                _meets_other_wall(w.start, k, case.walls, par.wall_spacing),
                                _meets_other_wall(w.end, k, case.walls, par.wall_spacing))
                   for k, w in enumerate(case.walls)]
+    names = list(case.motions)
     if points:
         keep = _drop_close(np.concatenate([p for p, _ in points]), 0.5 * par.wall_spacing)
         pos = np.concatenate([p for p, _ in points])[keep]
         normal = np.concatenate([q for _, q in points])[keep]
+        motion = np.concatenate([np.full(len(p), names.index(w.motion) if w.motion else -1)
+                                 for (p, _), w in zip(points, case.walls)])[keep]
     else:
-        pos, normal = np.empty((0, 2)), np.empty((0, 2))
+        pos, normal, motion = np.empty((0, 2)), np.empty((0, 2)), np.empty(0, dtype=int)
     n = len(pos)
     ids = first_id + np.arange(n, dtype=np.int64)
     mass = par.rho0 * par.wall_spacing ** 2 if par.boundary == "dummy" else 0.0
+    kind = np.where(motion >= 0, MOVING_WALL, FIXED_WALL).astype(np.int8)
     return ParticleSet(pos, np.zeros_like(pos), np.full(n, par.rho0), np.full(n, mass), ids,
-                       np.full(n, FIXED_WALL, dtype=np.int8), extra={"normal": normal})
+                       kind, extra={"normal": normal, "motion": motion.astype(np.int64),
+                                    "origin": pos.copy()})
 
 
 def domain_box(case: CaseConfig, par: Parameters):

@@ -17,6 +17,7 @@ from .parallel.domain import Domain
 from .kernels import budgets, eos
 from .kernels.rates import STATE_WIDTH
 from .particles import ParticleSet
+from .motion import make_motion
 from .progress import Progress, want_progress
 from .scene import Parameters, build_fluid, build_walls, domain_box, resolve_parameters
 
@@ -138,9 +139,15 @@ class Simulation:
                              skin=skin, rebalance_threshold=case.parallel.rebalance,
                              log=self.log)
         self.domain.distribute(self.fluid, self.walls)
+        self.motions = [make_motion(case.motions[name]) for name in case.motions]
+        self.walls_move = any(w.motion for w in case.walls)
         self.rates = Rates(self.par, self.walls, skin=skin,
-                           origin=(self.box[0][0], self.box[1][0]), has_walls=bool(case.walls))
-        self.stepper = PredictorCorrector(self.rates, refresh_halo=self.domain.refresh)
+                           origin=(self.box[0][0], self.box[1][0]), has_walls=bool(case.walls),
+                           walls_move=self.walls_move)
+        # a scene without moving walls never calls into wall motion
+        self.stepper = PredictorCorrector(self.rates, refresh_halo=self.domain.refresh,
+                                          move_walls=self._move_walls if self.walls_move
+                                          else None)
         self.progress = Progress(case.time.end, self.rank == 0 and want_progress(
             case.output.progress, progress_stream), stream=progress_stream)
         self.writer = None
@@ -149,10 +156,26 @@ class Simulation:
         self.last_snapshot_time = None
         self.summary = Summary(output=str(self.path))
 
+    # ------------------------------------------------------------------ walls
+    def _move_walls(self, t: float) -> None:
+        """Put every moving wall entry (owned and halo) where its motion has it at t:
+        the exact integral of the prescribed velocity, computed alike on every rank."""
+        w = self.walls
+        for k, motion in enumerate(self.motions):
+            mine = w.motion == k
+            w.pos[mine] = w.origin[mine] + motion.displacement(t)
+            w.vel[mine] = motion.velocity(t)
+            if self.rates.dummy_walls:
+                self.rates.wall_acc[mine] = motion.acceleration(t)
+
+    def _wall_speed(self, t: float) -> float:
+        return max((float(np.linalg.norm(m.velocity(t))) for m in self.motions), default=0.0)
+
     # ------------------------------------------------------------------ ranks
     def _rebuild(self) -> None:
         """Migrate, re-sort, rebuild halos, then the neighbour lists."""
-        self.domain.rebuild(self.fluid, self.walls, walls_move=False, arrange=self.rates.sort)
+        self.domain.rebuild(self.fluid, self.walls, walls_move=self.walls_move,
+                            arrange=self.rates.sort)
         self.rates.rebuild_lists(self.fluid)
 
     def _sum(self, values):
@@ -172,6 +195,8 @@ class Simulation:
 
     # ------------------------------------------------------------------ output
     def _write_snapshot(self) -> None:
+        if self.walls_move:
+            self._move_walls(self.t)
         f, w, par = self.fluid, self.walls, self.par
         n, nw = f.n_owned, w.n_owned
         pressure = np.empty(n)
@@ -233,10 +258,13 @@ class Simulation:
         started = time.perf_counter()
         dt = self.fixed_dt or self.initial_limit
         while self.t < t_end * (1.0 - 1e-12):
-            rebuilt = self.domain.rebuild_due(self.fluid, dt)
+            if self.walls_move:
+                self._move_walls(self.t)
+            rebuilt = self.domain.rebuild_due(self.fluid, dt, self.walls if self.walls_move
+                                              else None, self._wall_speed(self.t))
             if rebuilt:
                 self._rebuild()
-            self.stepper.start_step(self.fluid, halo_fresh=rebuilt)
+            self.stepper.start_step(self.fluid, self.t, halo_fresh=rebuilt)
             dt = self.fixed_dt
             if dt is None:
                 dt = stable_dt(self.par, self.rates, self.fluid.n_owned, case.time.cfl,
@@ -248,7 +276,7 @@ class Simulation:
             landing = self.t + dt >= t_target * (1.0 - 1e-12)
             if landing:
                 dt = t_target - self.t
-            self.stepper.finish_step(self.fluid, dt)
+            self.stepper.finish_step(self.fluid, dt, self.t)
             self.t = t_target if landing else self.t + dt
             self.step += 1
             if not landing:  # steps shortened to land on an output time do not count

@@ -61,11 +61,25 @@ def test_bad_override(tmp_path, tmp_case, override, words):
     check_refusal(tmp_path, tmp_case(SMALL_TANK), [override], *words)
 
 
-def test_water_across_a_wall(tmp_path, tmp_case):
-    text = SMALL_TANK + "\n" if False else SMALL_TANK.replace(
+def test_water_behind_a_wall(tmp_path, tmp_case):
+    # a baffle at x = 0.25 with its water side to the right: the block left of it
+    # is all behind it
+    text = SMALL_TANK.replace(
         "  - {start: [0.4, 0.0], end: [0.4, 0.3]}",
-        "  - {start: [0.4, 0.0], end: [0.4, 0.3]}\n  - {name: baffle, start: [0.1, 0.0], end: [0.1, 0.3]}")
-    check_refusal(tmp_path, tmp_case(text), [], "fluid[0]", "both sides", "baffle")
+        "  - {start: [0.4, 0.0], end: [0.4, 0.3]}\n"
+        "  - {name: baffle, start: [0.25, 0.0], end: [0.25, 0.3], side: right}")
+    check_refusal(tmp_path, tmp_case(text), [], "fluid[0]", "no water left", "behind")
+
+
+def test_wall_end_or_angle(tmp_path, tmp_case):
+    check_refusal(tmp_path, tmp_case(SMALL_TANK), ["walls.0.angle=5"],
+                  "walls[0].end", "not both")
+    check_refusal(tmp_path, tmp_case(SMALL_TANK), ["walls.0.end=null"],
+                  "walls[0].end", "angle and length")
+    check_refusal(tmp_path, tmp_case(SMALL_TANK), ["walls.0.motion=plate"],
+                  "walls[0].motion", "plate", "no such entry")
+    check_refusal(tmp_path, tmp_case(SMALL_TANK), ["motions.plate.kind=spin"],
+                  "motions.plate.kind", "spin", "'constant', 'sine'")
 
 
 def test_missing_required_key(tmp_path, tmp_case):

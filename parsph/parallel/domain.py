@@ -62,13 +62,22 @@ class Domain:
                 f"too many ranks ({self.dec.size}) for this scene; use fewer")
 
     # ------------------------------------------------------------------ rebuilds
-    def rebuild_due(self, fluid: ParticleSet, dt_next: float) -> bool:
-        """Global: could a listed pair be missed before the end of the next step?"""
+    def rebuild_due(self, fluid: ParticleSet, dt_next: float, moving_walls=None,
+                    wall_speed: float = 0.0) -> bool:
+        """Global: could a listed pair be missed before the end of the next step?
+        With ``moving_walls``, their displacement and speed count too (a
+        fluid-wall pair is safe while neither moved more than half the skin)."""
         n = fluid.n_owned
         local = 1.0 if self.layout_changed or self.pos_at_build is None else 0.0
-        if not local and n:
-            disp = np.sqrt(neighbours.max_displacement2(fluid.pos, self.pos_at_build, n))
-            vmax = float(np.sqrt((fluid.vel[:n] ** 2).sum(axis=1).max()))
+        if not local:
+            disp = vmax = 0.0
+            if n:
+                disp = np.sqrt(neighbours.max_displacement2(fluid.pos, self.pos_at_build, n))
+                vmax = float(np.sqrt((fluid.vel[:n] ** 2).sum(axis=1).max()))
+            if moving_walls is not None and len(moving_walls):
+                disp = max(disp, np.sqrt(neighbours.max_displacement2(
+                    moving_walls.pos, self.walls_at_build, len(moving_walls))))
+                vmax = max(vmax, wall_speed)
             if disp + 1.5 * vmax * dt_next > 0.5 * self.skin:
                 local = 1.0
         flag = np.array([local])
@@ -103,6 +112,7 @@ class Domain:
             self.wall_halo.build(walls)
             self.walls_ready = True
         self.pos_at_build = fluid.pos[: fluid.n_owned].copy()
+        self.walls_at_build = walls.pos.copy()
         self.layout_changed = False
         self.rebuilds += 1
         self.seconds += time.perf_counter() - started

@@ -1,0 +1,33 @@
+# Sloshing tank (seed paper, scene 4): a tank 1 m wide with walls 0.5 m high
+# holds water 0.15 m deep and sways horizontally with u(t) = sin(2 pi 2 t) m/s.
+# The walls squeeze the water; waves run from each wall across and collide.
+# The 2 Hz forcing is close to the tank's fifth natural mode (1.958 Hz) and
+# accelerates the tank at 2 pi 2 = 12.6 m/s^2, 1.3 g: an extreme case.
+#
+#   mpirun -n 2 parsph cases/sloshing.yaml
+#   parsph cases/sloshing.yaml --set time.end=5
+#   python scripts/wave_gauge.py sloshing.h5 --x 0.02 0.98 --moving
+#
+# At dx = 2.5 mm (24 000 particles) the paper's fixed dt = 1e-4 s is past the
+# acoustic limit (0.25 h / c0 = 4.7e-5 s, c0 = 10 sqrt(2 g 0.15)), so dt is auto.
+name: sloshing
+time:
+  end: 1.0
+  dt: auto
+particles:
+  dx: 0.0025
+physics:
+  alpha: 0.01
+walls:
+  - {name: floor, start: [0.0, 0.0], end: [1.0, 0.0], motion: tank}
+  - {name: left wall, start: [0.0, 0.0], end: [0.0, 0.5], motion: tank}
+  - {name: right wall, start: [1.0, 0.0], end: [1.0, 0.5], motion: tank}
+motions:
+  tank: {kind: sine, amplitude: [1.0, 0.0], frequency: 2.0}
+fluid:
+  - {name: water, x: [0.0, 1.0], y: [0.0, 0.15]}
+domain:
+  x: [-0.3, 1.3]
+  y: [-0.05, .inf]
+output:
+  interval: 0.01
