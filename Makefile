@@ -10,9 +10,9 @@ export OMPI_MCA_rmaps_base_oversubscribe := 1
 setup:
 	@bash scripts/setup.sh
 
-# the main job: the dam break on 2 ranks, one numba thread each
+# the main job: the sloshing tank on 2 ranks, one numba thread each
 run: setup
-	mpirun -n 2 --oversubscribe -x NUMBA_NUM_THREADS=1 $(VENV)/bin/parsph cases/dam_break.yaml --output dam_break.h5
+	mpirun -n 2 --oversubscribe -x NUMBA_NUM_THREADS=1 $(VENV)/bin/parsph cases/sloshing.yaml --output sloshing.h5
 
 test: setup
 	$(PY) -m pytest -q

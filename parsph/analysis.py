@@ -149,3 +149,17 @@ def penetrations(path, name) -> int:
     moved = dataclasses.replace(case, walls=walls)
     fluid = snap["position"][snap["kind"] == FLUID]
     return int(behind_walls(fluid, moved, 0.0).sum())
+
+
+def surface_profile(snapshot: dict, x0: float, x1: float, dx: float, radius: float):
+    """Free-surface height of the bulk fluid in bins of width dx over [x0, x1):
+    returns (bin left edges, top y in each bin, NaN where the bin is empty)."""
+    fluid = snapshot["kind"] == FLUID
+    pos = snapshot["position"][fluid]
+    pos = pos[bulk_mask(pos, radius)]
+    edges = np.arange(x0, x1, dx)
+    top = np.full(len(edges), np.nan)
+    k = np.floor((pos[:, 0] - x0) / dx).astype(np.int64)
+    ok = (k >= 0) & (k < len(edges))
+    np.fmax.at(top, k[ok], pos[ok, 1])
+    return edges, top

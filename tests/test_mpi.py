@@ -103,3 +103,17 @@ def test_case_error_under_mpi_is_one_line(tmp_path):
     assert r.returncode == 2
     assert r.stderr.count("parsph: error: time.dt") == 1
     assert not (tmp_path / "x.h5").exists()
+
+
+def test_sloshing_moving_walls_bitwise(tmp_path):
+    # the whole tank sways: moving walls migrate between slabs with the water
+    serial, parallel, _ = run_both(tmp_path, CASES / "sloshing.yaml", "particles.dx=0.02",
+                                   "time.end=0.3", "output.interval=0.1")
+    assert_identical(serial, parallel)
+
+
+@pytest.mark.parametrize("case", ["gravity_wave", "wave_maker"])
+def test_scene_smoke_two_ranks(tmp_path, case):
+    serial, parallel, _ = run_both(tmp_path, CASES / f"{case}.yaml", "particles.dx=0.01",
+                                   "time.end=0.002", "output.interval=0.001")
+    assert_identical(serial, parallel)

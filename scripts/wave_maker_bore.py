@@ -1,0 +1,82 @@
+#!/usr/bin/env python
+"""Wave maker: the bore ahead of the moving plate against the shallow-water piston solution.
+
+    python scripts/wave_maker_bore.py RUN.h5 [--t0 0.12 --t1 0.3]
+
+A piston pushed at constant speed U into still water of depth h0 drives a bore
+of height h1 and speed W with W (h1 - h0) = h1 U and W^2 = g h1 (h1 + h0) / (2 h0)
+(Stoker, Water Waves, 1957); for U = 0.8 m/s, h0 = 0.05 m: h1 = 0.118 m,
+W = 1.39 m/s. Measured: the bore front is the largest x, on the flat floor,
+where the surface stands above 1.5 h0; h1 is the median surface height between
+3 cm ahead of the plate and 3 cm behind the front, averaged over [t0, t1];
+W is the slope of a straight-line fit of the front's position over [t0, t1].
+The default window, 0.2 to 0.3 s, is while the plate still moves and after
+the bore has formed (it steepens over the first 0.15 s).
+"""
+
+import argparse
+import math
+import sys
+from pathlib import Path
+
+import numpy as np
+
+sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
+
+from parsph.analysis import surface_profile  # noqa: E402
+from parsph.io import read_attrs, read_snapshot, snapshot_names  # noqa: E402
+
+
+def piston_bore(U, h0, g=9.81):
+    """(h1, W) of the shallow-water piston problem: the root h1 > h0 of
+    (h1 U / (h1 - h0))^2 = g h1 (h1 + h0) / (2 h0), by bisection."""
+    def excess(h1):
+        return (h1 * U / (h1 - h0)) ** 2 - g * h1 * (h1 + h0) / (2.0 * h0)
+    lo, hi = h0 * (1.0 + 1e-12), h0 + 100.0 * U * U / g + 10.0 * h0
+    for _ in range(200):
+        mid = 0.5 * (lo + hi)
+        lo, hi = (mid, hi) if excess(mid) > 0.0 else (lo, mid)
+    h1 = 0.5 * (lo + hi)
+    return h1, h1 * U / (h1 - h0)
+
+
+def measure(path, h0=0.05, t0=0.2, t1=0.3, floor_end=0.5):
+    par = read_attrs(path, "parameters")
+    dx, radius = par["dx"], 2.0 * par["h"]
+    times, fronts, heights = [], [], []
+    for name in snapshot_names(path):
+        snap = read_snapshot(path, name)
+        t = float(snap["time"])
+        if not (t0 - 1e-9 <= t <= t1 + 1e-9):
+            continue
+        plate_x = snap["position"][snap["kind"] == 2, 0].mean()
+        bins, top = surface_profile(snap, plate_x, floor_end, dx, radius)
+        above = np.flatnonzero(top > 1.5 * h0)
+        if len(above) == 0:
+            continue
+        front = bins[above[-1]] + dx
+        plateau = top[(bins > plate_x + 0.03) & (bins < front - 0.03)]
+        times.append(t)
+        fronts.append(front)
+        heights.append(float(np.nanmedian(plateau)) if len(plateau) else np.nan)
+    times, fronts = np.array(times), np.array(fronts)
+    W = float(np.polyfit(times, fronts, 1)[0])
+    return {"h1": float(np.nanmean(heights)), "W": W, "times": times, "fronts": fronts,
+            "heights": np.array(heights)}
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("file")
+    ap.add_argument("--t0", type=float, default=0.2)
+    ap.add_argument("--t1", type=float, default=0.3)
+    args = ap.parse_args()
+    res = measure(args.file, t0=args.t0, t1=args.t1)
+    h1, W = piston_bore(0.8, 0.05)
+    print(f"bore height h1 = {res['h1']:.4f} m (theory {h1:.4f}, error "
+          f"{100 * (res['h1'] / h1 - 1):+.1f}%); bore speed W = {res['W']:.3f} m/s "
+          f"(theory {W:.3f}, error {100 * (res['W'] / W - 1):+.1f}%)")
+
+
+if __name__ == "__main__":
+    main()

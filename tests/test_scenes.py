@@ -1,0 +1,114 @@
+"""The paper's other three scenes against theory (marked slow), and walls that hold."""
+
+import math
+import sys
+
+import numpy as np
+import pytest
+
+from conftest import CASES, ROOT, run_cli
+from parsph.analysis import penetrations
+from parsph.io import read_snapshot, snapshot_names
+
+sys.path.insert(0, str(ROOT / "scripts"))
+
+pytestmark = pytest.mark.slow
+
+
+def run(tmp_path_factory, name, *overrides, timeout=1500):
+    out = tmp_path_factory.mktemp(name) / f"{name}.h5"
+    args = [CASES / f"{name}.yaml", "--output", out]
+    for o in overrides:
+        args += ["--set", o]
+    r = run_cli(*args, timeout=timeout)
+    assert r.returncode == 0, r.stderr
+    return out
+
+
+def assert_walls_hold(path):
+    """No fluid particle behind a wall line at any snapshot, nothing lost, all finite."""
+    names = snapshot_names(path)
+    first = read_snapshot(path, names[0])
+    for name in names:
+        assert penetrations(path, name) == 0, f"fluid behind a wall at snapshot {name}"
+        snap = read_snapshot(path, name)
+        assert np.isfinite(snap["position"]).all() and np.isfinite(snap["velocity"]).all()
+        assert snap["removed_count"] == 0
+        assert len(snap["id"]) == len(first["id"])
+
+
+def test_gravity_wave_splits_into_mirror_images(tmp_path_factory):
+    from gravity_wave_crests import analyse
+    path = run(tmp_path_factory, "gravity_wave", "particles.dx=0.01")
+    r = analyse(path, t=0.55)
+    print(r)
+    dx = 0.01
+    # the scene is symmetric about x = 1.5 m: the waves must be mirror images
+    assert abs(r["height_asymmetry"]) < 0.1 * dx
+    assert abs(r["position_asymmetry"]) <= dx
+    # they travel at the long-wave speed: above 0.85 sqrt(g h) (dispersion at 15
+    # particles per depth slows them) and below sqrt(g (h + a)) with 10% margin
+    for c in (r["speed_left"], r["speed_right"]):
+        assert 0.85 * r["sqrt_gh"] < c < 1.1 * r["sqrt_g_h_a"]
+    assert_walls_hold(path)
+
+
+def test_wave_maker_bore_against_piston_theory(tmp_path_factory):
+    from wave_maker_bore import measure, piston_bore
+    path = run(tmp_path_factory, "wave_maker", "particles.dx=0.005", "time.end=0.32")
+    h1, W = piston_bore(0.8, 0.05)
+    assert h1 == pytest.approx(0.118, abs=5e-4) and W == pytest.approx(1.39, abs=5e-3)
+    r = measure(path)
+    print(f"bore h1 = {r['h1']:.4f} m, W = {r['W']:.3f} m/s")
+    # the speed within 10%; the height within 20%: shallow-water theory has no
+    # vertical acceleration, and at a Froude number U / sqrt(g h0) = 1.14 the
+    # water piles up at the plate above the level of the bore
+    assert r["W"] == pytest.approx(W, rel=0.10)
+    assert r["h1"] == pytest.approx(h1, rel=0.20)
+    assert r["h1"] > 0.05 * 1.5
+    assert_walls_hold(path)
+
+
+def first_mode_frequency(t, eta):
+    """Frequency from the mean spacing of the zero crossings of eta - mean."""
+    s = eta - np.nanmean(eta)
+    crossings = []
+    for k in range(len(s) - 1):
+        if s[k] == 0 or s[k] * s[k + 1] < 0:
+            crossings.append(t[k] - s[k] * (t[k + 1] - t[k]) / (s[k + 1] - s[k]))
+    crossings = np.array(crossings)
+    return 0.5 / np.mean(np.diff(crossings)), len(crossings)
+
+
+def test_sloshing_first_natural_frequency(tmp_path_factory):
+    from wave_gauge import gauge_history
+    # a short small push (5 cm/s for 0.1 s), then the tank rests: free sloshing
+    path = run(tmp_path_factory, "sloshing", "particles.dx=0.01", "time.end=6",
+               "output.interval=0.02", "motions.tank.kind=constant",
+               "motions.tank.velocity=[0.05,0]", "motions.tank.duration=0.1")
+    t, eta = gauge_history(path, [0.02 + 0.005], moving=False)
+    keep = t > 0.5
+    f, n = first_mode_frequency(t[keep], eta[keep, 0])
+    # linear theory: omega^2 = g k tanh(k h), k = pi / L, L = 1 m, h = 0.15 m
+    k = math.pi / 1.0
+    f1 = math.sqrt(9.81 * k * math.tanh(k * 0.15)) / (2 * math.pi)
+    print(f"first sloshing mode: {f:.4f} Hz from {n} zero crossings; linear theory {f1:.4f} Hz")
+    assert f1 == pytest.approx(0.586, abs=1e-3)
+    assert n >= 8
+    assert f == pytest.approx(f1, rel=0.05)
+    assert_walls_hold(path)
+
+
+def test_sloshing_at_2hz_runs_5s(tmp_path_factory):
+    from wave_gauge import gauge_history
+    path = run(tmp_path_factory, "sloshing", "particles.dx=0.01", "time.end=5",
+               "output.interval=0.05")
+    t, eta = gauge_history(path, [0.02, 0.98], moving=True)
+    print("wall elevation history (t, left, right):")
+    for row in np.column_stack([t, eta])[::10]:
+        print("  " + "  ".join(f"{v:.3f}" for v in row))
+    assert t[-1] == pytest.approx(5.0)
+    assert np.isfinite(eta).all()
+    # the forcing raises the water at the walls well above the still level
+    assert np.nanmax(eta) > 0.2
+    assert_walls_hold(path)
