@@ -65,6 +65,20 @@ def measure(path, h0=0.05, t0=0.2, t1=0.3, floor_end=0.5):
             "heights": np.array(heights)}
 
 
+def runup(path, toe=0.5, angle_deg=5.0):
+    """Largest run-up on the slope: the height above the still floor of the
+    furthest point reached by water attached to the bulk, (x_max - toe) tan(angle),
+    and when it was reached."""
+    from parsph.analysis import surge_front
+    par = read_attrs(path, "parameters")
+    best = (-np.inf, 0.0)
+    for name in snapshot_names(path):
+        snap = read_snapshot(path, name, sort_by_id=False)
+        x = surge_front(snap, 2.0 * par["h"])
+        best = max(best, (x, float(snap["time"])))
+    return (best[0] - toe) * math.tan(math.radians(angle_deg)), best[1]
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("file")
@@ -76,6 +90,8 @@ def main():
     print(f"bore height h1 = {res['h1']:.4f} m (theory {h1:.4f}, error "
           f"{100 * (res['h1'] / h1 - 1):+.1f}%); bore speed W = {res['W']:.3f} m/s "
           f"(theory {W:.3f}, error {100 * (res['W'] / W - 1):+.1f}%)")
+    height, when = runup(args.file)
+    print(f"largest run-up on the slope: {height:.4f} m above the floor, at t = {when:.2f} s")
 
 
 if __name__ == "__main__":

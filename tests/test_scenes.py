@@ -69,32 +69,41 @@ def test_wave_maker_bore_against_piston_theory(tmp_path_factory):
     assert_walls_hold(path)
 
 
-def first_mode_frequency(t, eta):
-    """Frequency from the mean spacing of the zero crossings of eta - mean."""
-    s = eta - np.nanmean(eta)
-    crossings = []
-    for k in range(len(s) - 1):
-        if s[k] == 0 or s[k] * s[k + 1] < 0:
-            crossings.append(t[k] - s[k] * (t[k + 1] - t[k]) / (s[k + 1] - s[k]))
-    crossings = np.array(crossings)
-    return 0.5 / np.mean(np.diff(crossings)), len(crossings)
+def dominant_frequency(t, s, band=(0.3, 1.0)):
+    """The frequency in ``band`` whose least-squares fit a cos + b sin + c
+    explains most of the signal, scanned at 1e-4 Hz: robust to the weaker
+    higher modes the push also excites."""
+    ok = np.isfinite(s)
+    t, s = t[ok], s[ok]
+    best, best_f = -1.0, None
+    for f in np.arange(band[0], band[1], 1e-4):
+        m = np.column_stack([np.cos(2 * np.pi * f * t), np.sin(2 * np.pi * f * t),
+                             np.ones_like(t)])
+        coef, *_ = np.linalg.lstsq(m, s, rcond=None)
+        explained = np.hypot(coef[0], coef[1])
+        if explained > best:
+            best, best_f = explained, f
+    return best_f, best
 
 
 def test_sloshing_first_natural_frequency(tmp_path_factory):
     from wave_gauge import gauge_history
-    # a short small push (5 cm/s for 0.1 s), then the tank rests: free sloshing
+    # a short small push (0.1 m/s for 0.2 s, 2 cm), then the tank rests: free sloshing
     path = run(tmp_path_factory, "sloshing", "particles.dx=0.01", "time.end=6",
                "output.interval=0.02", "motions.tank.kind=constant",
-               "motions.tank.velocity=[0.05,0]", "motions.tank.duration=0.1")
-    t, eta = gauge_history(path, [0.02 + 0.005], moving=False)
+               "motions.tank.velocity=[0.1,0]", "motions.tank.duration=0.2")
+    t, eta = gauge_history(path, [0.05, 0.95], moving=True)
     keep = t > 0.5
-    f, n = first_mode_frequency(t[keep], eta[keep, 0])
+    # the first mode is antisymmetric: left minus right doubles it, and cancels
+    # the even modes
+    f, amplitude = dominant_frequency(t[keep], eta[keep, 0] - eta[keep, 1])
     # linear theory: omega^2 = g k tanh(k h), k = pi / L, L = 1 m, h = 0.15 m
     k = math.pi / 1.0
     f1 = math.sqrt(9.81 * k * math.tanh(k * 0.15)) / (2 * math.pi)
-    print(f"first sloshing mode: {f:.4f} Hz from {n} zero crossings; linear theory {f1:.4f} Hz")
+    print(f"first sloshing mode: {f:.4f} Hz (wall-to-wall amplitude {amplitude:.4f} m); "
+          f"linear theory {f1:.4f} Hz")
     assert f1 == pytest.approx(0.586, abs=1e-3)
-    assert n >= 8
+    assert amplitude > 0.005          # a real oscillation, well above the particle noise
     assert f == pytest.approx(f1, rel=0.05)
     assert_walls_hold(path)
 
