@@ -79,7 +79,30 @@ def failing_rank(out):
     COMM.Barrier()   # rank 0 would wait here for ever without the abort
 
 
-CHECKS = {"halo_exact": halo_exact, "empty_rank": empty_rank, "failing_rank": failing_rank}
+def rebuild_decision(out):
+    """The largest displacement on one rank, the largest speed on the other: the
+    rebuild decision must combine them as a serial run would."""
+    from parsph.parallel.domain import Domain
+    from parsph.particles import FLUID, ParticleSet
+    rank = COMM.Get_rank()
+    pos = np.array([[0.1 + rank, 0.0]])
+    fluid = ParticleSet(pos, np.zeros((1, 2)), np.ones(1), np.ones(1), np.array([rank]),
+                        np.array([FLUID]))
+    walls = ParticleSet(np.zeros((0, 2)), np.zeros((0, 2)), np.ones(0), np.ones(0),
+                        np.zeros(0, dtype=np.int64), np.zeros(0, dtype=np.int8))
+    dom = Domain(COMM, fluid_halo=0.01, wall_halo=0.01, skin=0.004, rebalance_threshold=0.1,
+                 log=lambda *a: None)
+    dom.dec.edges = np.array([-np.inf, 0.6, np.inf])
+    dom.rebuild(fluid, walls, walls_move=False)
+    if rank == 0:
+        fluid.pos[0, 0] += 0.0018          # 0.9 of half the skin...
+    else:
+        fluid.vel[0, 0] = 3.0              # ... and 1.5 * 3 m/s * 1e-4 s = 0.45 mm more
+    due = dom.rebuild_due(fluid, 1e-4)
+    assert due, "each rank alone is below half the skin; together they are above it"
+
+
+CHECKS = {"rebuild_decision": rebuild_decision, "halo_exact": halo_exact, "empty_rank": empty_rank, "failing_rank": failing_rank}
 
 if __name__ == "__main__":
     with abort_on_error(COMM):

@@ -82,7 +82,7 @@ def test_still_water_dummy_walls_bitwise(tmp_path):
     assert_identical(serial, parallel)
 
 
-@pytest.mark.parametrize("check", ["halo_exact", "empty_rank"])
+@pytest.mark.parametrize("check", ["halo_exact", "empty_rank", "rebuild_decision"])
 def test_checks(tmp_path, check):
     r = mpirun(ROOT / "tests" / "mpi_checks.py", check, tmp_path / "out.h5", timeout=150)
     assert r.returncode == 0, r.stdout + r.stderr

@@ -65,24 +65,24 @@ class Domain:
     def rebuild_due(self, fluid: ParticleSet, dt_next: float, moving_walls=None,
                     wall_speed: float = 0.0) -> bool:
         """Global: could a listed pair be missed before the end of the next step?
-        With ``moving_walls``, their displacement and speed count too (a
-        fluid-wall pair is safe while neither moved more than half the skin)."""
+        The largest displacement and the largest speed are reduced over all
+        ranks separately, so the answer is that of a serial run. With
+        ``moving_walls``, their displacement and speed count too (a fluid-wall
+        pair is safe while neither moved more than half the skin)."""
         n = fluid.n_owned
-        local = 1.0 if self.layout_changed or self.pos_at_build is None else 0.0
-        if not local:
-            disp = vmax = 0.0
+        # [layout changed, largest displacement, largest speed]
+        local = np.zeros(3)
+        local[0] = 1.0 if self.layout_changed or self.pos_at_build is None else 0.0
+        if not local[0]:
             if n:
-                disp = np.sqrt(neighbours.max_displacement2(fluid.pos, self.pos_at_build, n))
-                vmax = float(np.sqrt((fluid.vel[:n] ** 2).sum(axis=1).max()))
+                local[1] = np.sqrt(neighbours.max_displacement2(fluid.pos, self.pos_at_build, n))
+                local[2] = np.sqrt((fluid.vel[:n] ** 2).sum(axis=1).max())
             if moving_walls is not None and len(moving_walls):
-                disp = max(disp, np.sqrt(neighbours.max_displacement2(
+                local[1] = max(local[1], np.sqrt(neighbours.max_displacement2(
                     moving_walls.pos, self.walls_at_build, len(moving_walls))))
-                vmax = max(vmax, wall_speed)
-            if disp + 1.5 * vmax * dt_next > 0.5 * self.skin:
-                local = 1.0
-        flag = np.array([local])
-        self.dec.cart.Allreduce(self.MPI.IN_PLACE, flag, op=self.MPI.MAX)
-        return flag[0] > 0.0
+                local[2] = max(local[2], wall_speed)
+        self.dec.cart.Allreduce(self.MPI.IN_PLACE, local, op=self.MPI.MAX)
+        return bool(local[0] > 0.0 or local[1] + 1.5 * local[2] * dt_next > 0.5 * self.skin)
 
     def rebuild(self, fluid: ParticleSet, walls: ParticleSet, walls_move: bool,
                 arrange=None) -> None:
