@@ -4,9 +4,7 @@ import numpy as np
 import pytest
 
 from conftest import SMALL_TANK, run_cli
-from parsph.config import parse_case
 from parsph.io import read_snapshot
-import yaml
 
 
 def run_fixed(tmp_path, tmp_case, dt, end):

@@ -2,13 +2,12 @@
 
 import math
 import sys
-from pathlib import Path
 
 import numpy as np
 import pytest
 
 from conftest import CASES, ROOT, run_cli
-from parsph.io import read_attrs, read_snapshot, snapshot_names
+from parsph.io import read_snapshot, snapshot_names
 
 sys.path.insert(0, str(ROOT / "scripts"))
 
