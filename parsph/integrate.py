@@ -82,16 +82,14 @@ class Rates:
     """Evaluates d rho/dt and dv/dt of the owned fluid particles.
 
     ``has_walls`` says whether the scene has walls at all (a rank may own none
-    for a while): a scene without walls never calls a wall kernel, and walls
-    that do not move are never moved or re-binned between rebalances.
+    for a while): a scene without walls never calls a wall kernel.
     """
 
     def __init__(self, par: Parameters, walls: ParticleSet, skin: float, origin,
-                 has_walls: bool, walls_move: bool = False):
+                 has_walls: bool):
         self.par = par
         self.gravity = (0.0, -par.gravity)
         self.walls = walls
-        self.walls_move = walls_move
         self.fluid_list = VerletList(par.support, skin, True, origin, par.support)
         self.dummy_walls = par.boundary == "dummy" and has_walls
         self.wall_list = None        # fluid -> walls
@@ -154,8 +152,8 @@ class Rates:
                        par.gamma, self.state, self.pressure)
         fl = self.fluid_list
         rates.fluid_rates(n_owned, self.state, fl.count, fl.table, par.h, par.kernel,
-                          par.alpha, par.beta, par.with_viscosity, par.delta, par.rho0, par.c0, self.gravity[0], self.gravity[1],
-                          self.drho_dt, self.acc, self.mu_max)
+                          par.alpha, par.beta, par.with_viscosity, par.delta, par.rho0, par.c0,
+                          self.gravity[0], self.gravity[1], self.drho_dt, self.acc, self.mu_max)
         if self.dummy_walls:
             self._dummy_walls(fluid)
         elif self.wall_list is not None:
@@ -222,12 +220,12 @@ class PredictorCorrector:
         self.refresh_halo = refresh_halo
         self.move_walls = move_walls
 
-    def start_step(self, fluid: ParticleSet, t: float = 0.0, halo_fresh: bool = False) -> None:
-        """Rates at t^n (they also set the step length)."""
+    def start_step(self, fluid: ParticleSet, halo_fresh: bool = False) -> None:
+        """Rates at t^n (they also set the step length); the caller has put any
+        moving walls where they are at t^n (it needs them there to decide on a
+        neighbour-list rebuild first)."""
         if not halo_fresh:
             self.refresh_halo(fluid)
-        if self.move_walls is not None:
-            self.move_walls(t)
         self.rates.evaluate(fluid)
 
     def finish_step(self, fluid: ParticleSet, dt: float, t: float = 0.0) -> None:

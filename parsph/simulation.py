@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import math
 import time
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
@@ -53,7 +53,6 @@ class Summary:
     comm_seconds: float = 0.0
     imbalance_mean: float = 1.0
     imbalance_max: float = 1.0
-    extra: dict = field(default_factory=dict)
 
     @property
     def particle_steps_per_second(self) -> float:
@@ -63,7 +62,7 @@ class Summary:
         return self.fluid_particles * max(self.steps - 1, 0) / loop if loop > 0 else 0.0
 
     def as_attrs(self) -> dict:
-        out = {k: v for k, v in self.__dict__.items() if k != "extra"}
+        out = dict(self.__dict__)
         out["momentum_final"] = np.asarray(self.momentum_final)
         out["particle_steps_per_second"] = self.particle_steps_per_second
         return out
@@ -142,8 +141,7 @@ class Simulation:
         self.motions = [make_motion(case.motions[name]) for name in case.motions]
         self.walls_move = any(w.motion for w in case.walls)
         self.rates = Rates(self.par, self.walls, skin=skin,
-                           origin=(self.box[0][0], self.box[1][0]), has_walls=bool(case.walls),
-                           walls_move=self.walls_move)
+                           origin=(self.box[0][0], self.box[1][0]), has_walls=bool(case.walls))
         # a scene without moving walls never calls into wall motion
         self.stepper = PredictorCorrector(self.rates, refresh_halo=self.domain.refresh,
                                           move_walls=self._move_walls if self.walls_move
@@ -232,12 +230,11 @@ class Simulation:
             return
         p = f.pos[:n]
         keep = (p[:, 0] >= x0) & (p[:, 0] <= x1) & (p[:, 1] >= y0) & (p[:, 1] <= y1)
-        if not keep.all():
-            gone = ~keep
-            self.summary.removed += int(gone.sum())
-            self.summary.mass_removed += float(f.mass[:n][gone].sum())
-            f.keep_owned(keep)
-            self.domain.layout_changed = True
+        gone = ~keep
+        self.summary.removed += int(gone.sum())
+        self.summary.mass_removed += float(f.mass[:n][gone].sum())
+        f.keep_owned(keep)
+        self.domain.layout_changed = True
 
     # ------------------------------------------------------------------ loop
     def run(self) -> Summary:
@@ -264,7 +261,7 @@ class Simulation:
                                               else None, self._wall_speed(self.t))
             if rebuilt:
                 self._rebuild()
-            self.stepper.start_step(self.fluid, self.t, halo_fresh=rebuilt)
+            self.stepper.start_step(self.fluid, halo_fresh=rebuilt)
             dt = self.fixed_dt
             if dt is None:
                 dt = stable_dt(self.par, self.rates, self.fluid.n_owned, case.time.cfl,

@@ -28,7 +28,6 @@ class Halo:
         self.n_from_left = 0
         self.n_from_right = 0
         self.refresh_seconds = 0.0
-        self.bytes = 0
 
     def _exchange(self, left_data: np.ndarray, right_data: np.ndarray, n_left: int,
                   n_right: int):
@@ -43,7 +42,6 @@ class Halo:
                       recvbuf=from_left, source=dec.left, recvtag=11)
         cart.Sendrecv(np.ascontiguousarray(left_data), dest=dec.left, sendtag=12,
                       recvbuf=from_right, source=dec.right, recvtag=12)
-        self.bytes += left_data.nbytes + right_data.nbytes
         return from_left, from_right
 
     def build(self, particles: ParticleSet) -> None:
