@@ -1,0 +1,98 @@
+"""scripts/study.py: one CSV row per run, failures recorded as outcomes, the order fit."""
+
+import csv
+import math
+import subprocess
+import sys
+
+import pytest
+
+from conftest import ROOT
+
+sys.path.insert(0, str(ROOT / "scripts"))
+
+from study import fit_slope, parse_variants, split_top_level  # noqa: E402
+
+STUDY = ROOT / "scripts" / "study.py"
+
+
+def run_study(*args, timeout=300):
+    return subprocess.run([sys.executable, str(STUDY), *map(str, args)], check=False,
+                          capture_output=True, text=True, timeout=timeout)
+
+
+def read_rows(path):
+    with open(path) as fh:
+        return list(csv.DictReader(fh))
+
+
+@pytest.fixture(scope="module")
+def dam_break_study(tmp_path_factory):
+    out = tmp_path_factory.mktemp("study")
+    r = run_study("dam_break", "--dx", 0.04, 0.03, "--variant", "delta",
+                  "--set", "time.end=0.05", "--out", out, "--results", out / "results")
+    assert r.returncode == 0, r.stderr
+    return out, r
+
+
+def test_one_row_per_run_with_finite_positive_times_and_errors(dam_break_study):
+    out, r = dam_break_study
+    rows = read_rows(out / "dam_break.csv")
+    assert [(row["variant"], float(row["dx"])) for row in rows] == [
+        ("paper", 0.04), ("paper", 0.03), ("delta", 0.04), ("delta", 0.03)]
+    for row in rows:
+        assert row["outcome"] == "ok"
+        assert row["scene"] == "dam_break" and int(row["ranks"]) == 1
+        assert int(row["steps"]) > 0 and int(row["fluid_particles"]) > 0
+        for key in ("wall_seconds", "loop_seconds", "front_rms_raw", "front_rms_shifted"):
+            v = float(row[key])
+            assert math.isfinite(v) and v > 0, (key, row)
+        assert float(row["front_rms_shifted"]) <= float(row["front_rms_raw"]) + 1e-12
+    assert (out / "dam_break.png").stat().st_size > 0
+    assert (out / "results" / "study_dam_break.csv").read_text() == \
+        (out / "dam_break.csv").read_text()
+    assert (out / "results" / "study_dam_break.png").exists()
+    assert "p = " in r.stdout
+
+
+def test_reuse_skips_finished_runs(dam_break_study):
+    out, _ = dam_break_study
+    before = read_rows(out / "dam_break.csv")
+    r = run_study("dam_break", "--dx", 0.04, 0.03, "--variant", "delta",
+                  "--set", "time.end=0.05", "--out", out, "--reuse")
+    assert r.returncode == 0, r.stderr
+    assert r.stdout.count("reusing") == 4 and "running" not in r.stdout
+    assert read_rows(out / "dam_break.csv") == before
+
+
+def test_failed_run_is_an_outcome_not_a_crash(tmp_path):
+    r = run_study("dam_break", "--dx", 0.04, "--set", "particles.kernel=nope",
+                  "--out", tmp_path, timeout=120)
+    assert r.returncode == 0, r.stderr
+    (row,) = read_rows(tmp_path / "dam_break.csv")
+    assert row["outcome"].startswith("stopped: parsph: error: particles.kernel")
+    assert row["front_rms_raw"] == "" and row["wall_seconds"] == ""
+    assert "n/a" in r.stdout
+    assert (tmp_path / "dam_break.png").exists()
+
+
+def test_fit_recovers_a_known_slope():
+    dx = [0.02, 0.01, 0.005, 0.0025]
+    assert fit_slope(dx, [3 * d ** 2 for d in dx]) == pytest.approx(2.0, abs=1e-9)
+    assert fit_slope(dx, [0.5 * d ** -0.5 for d in dx]) == pytest.approx(-0.5, abs=1e-9)
+    # failed or zero errors are left out; fewer than two points give no fit
+    assert fit_slope(dx, [3 * dx[0] ** 2, None, 0.0, 3 * dx[3] ** 2]) == pytest.approx(2.0, abs=1e-9)
+    assert fit_slope(dx, [1.0, None, float("nan"), 0.0]) is None
+    assert fit_slope([], []) is None
+
+
+def test_variants():
+    v = parse_variants(["delta", "walls=walls.0.end=[3,0],boundary.method=dummy"])
+    assert list(v) == ["paper", "delta", "walls"]
+    assert v["paper"] == [] and v["delta"] == ["physics.density_diffusion=0.1"]
+    assert v["walls"] == ["walls.0.end=[3,0]", "boundary.method=dummy"]
+    assert split_top_level("a=[1,2],b={x: 1, y: 2}") == ["a=[1,2]", "b={x: 1, y: 2}"]
+    with pytest.raises(ValueError):
+        parse_variants(["nosuch"])
+    with pytest.raises(ValueError):
+        parse_variants(["x=novalue"])
