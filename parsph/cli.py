@@ -18,6 +18,12 @@ A case that cannot run (unknown key, wrong type, value out of range, impossible
 geometry, a fixed time step above the stable limit) is refused with one line
 naming the key, before any output is written; the exit status is then 2.
 `parsph --keys` lists every key with its default.
+
+A run that goes wrong (non-finite values, density outside guard.density_band,
+a particle through a wall, a burst of outflow, a collapsing time step) is
+stopped by the guard: the message names the step, time, particle, quantity and
+limit, the last good state is the last snapshot (marked last_good), and the
+exit status is 3.
 """
 
 
@@ -73,13 +79,20 @@ def main(argv=None) -> int:
                   f"{sim.initial_limit:.3g} s, {len(sim.fluid)} fluid and {len(sim.walls)} "
                   f"wall particles")
         return 0
+    from .guard import GuardStop
     try:
-        with abort_on_error(comm, passthrough=(CaseError,)):
+        with abort_on_error(comm, passthrough=(CaseError, GuardStop)):
             summary = sim.run()
     except CaseError as err:
         if comm.Get_rank() == 0:
             _fail(str(err))
         return 2
+    except GuardStop as stop:
+        if comm.Get_rank() == 0:
+            for line in stop.summary.lines():
+                print(line)
+            print(f"parsph: stopped by the guard at {stop}", file=sys.stderr)
+        return 3
     except KeyboardInterrupt:
         print("\nparsph: interrupted; snapshots written so far are complete", file=sys.stderr)
         return 130

@@ -205,6 +205,25 @@ class ParallelConfig:
 
 
 @dataclass(frozen=True)
+class GuardConfig:
+    enabled: bool = flag(True, "check the fluid after every step and stop the run, with the last "
+                         "good state written, when one of the checks below fails")
+    density_band: float = number(
+        0.1, "stop when a fluid density leaves rho0 (1 +- density_band); weakly compressible "
+        "flow stays within about 0.01", gt=0.0, lt=1.0)
+    max_speed: typing.Union[float, str] = number(
+        AUTO, "stop when a fluid particle is faster than this, m/s; 'auto' = c0 (Mach 1)",
+        gt=0.0, auto=True)
+    dt_floor: typing.Union[float, str] = number(
+        AUTO, "stop when the automatic time step falls below this, s; 'auto' = 1/100 of the "
+        "stable step at the start", gt=0.0, auto=True)
+    outflow_per_step: float = number(
+        0.01, "stop when more than this fraction of the initial fluid particles leaves the "
+        "domain in one step", gt=0.0, le=1.0)
+    wall_crossing: bool = flag(True, "stop when a fluid particle is behind a wall line")
+
+
+@dataclass(frozen=True)
 class CaseConfig:
     name: str = text("case", "case name")
     time: TimeConfig = section(TimeConfig)
@@ -217,6 +236,7 @@ class CaseConfig:
     domain: DomainConfig = section(DomainConfig)
     output: OutputConfig = section(OutputConfig)
     parallel: ParallelConfig = section(ParallelConfig)
+    guard: GuardConfig = section(GuardConfig)
 
 
 # --------------------------------------------------------------------------- parsing

@@ -219,6 +219,7 @@ class PredictorCorrector:
         self.rates = rates_
         self.refresh_halo = refresh_halo
         self.move_walls = move_walls
+        self.step_start = None
 
     def start_step(self, fluid: ParticleSet, halo_fresh: bool = False) -> None:
         """Rates at t^n (they also set the step length); the caller has put any
@@ -235,6 +236,7 @@ class PredictorCorrector:
         pos0 = fluid.pos[:n].copy()
         vel0 = fluid.vel[:n].copy()
         rho0 = fluid.rho[:n].copy()
+        self.step_start = (pos0, vel0, rho0)
         stepping.predict(n, 0.5 * dt, pos0, vel0, rho0, r.acc, r.drho_dt,
                          fluid.pos, fluid.vel, fluid.rho)
         self.refresh_halo(fluid)
@@ -243,3 +245,11 @@ class PredictorCorrector:
         r.evaluate(fluid)
         stepping.correct(n, dt, pos0, vel0, rho0, r.acc, r.drho_dt,
                          fluid.pos, fluid.vel, fluid.rho)
+
+    def undo_step(self, fluid: ParticleSet) -> None:
+        """Put the owned fluid back where the last step started (the guard's
+        last good state); nothing may have been added or removed since."""
+        pos0, vel0, rho0 = self.step_start
+        n = fluid.n_owned
+        assert len(pos0) == n, "the owned particles changed since the step started"
+        fluid.pos[:n], fluid.vel[:n], fluid.rho[:n] = pos0, vel0, rho0

@@ -11,6 +11,7 @@ import numpy as np
 
 from . import config as cfg
 from .config import CaseConfig, CaseError
+from .guard import Guard, GuardStop, pick
 from .integrate import PredictorCorrector, Rates, initial_dt_limit, stable_dt
 from .io import SnapshotWriter, parallel_hdf5_available
 from .parallel.domain import Domain
@@ -53,6 +54,11 @@ class Summary:
     comm_seconds: float = 0.0
     imbalance_mean: float = 1.0
     imbalance_max: float = 1.0
+    largest_density_deviation: float = math.nan
+    largest_speed: float = math.nan
+    closest_wall_approach: float = math.nan
+    stopped_by_guard: bool = False
+    guard_message: str = ""
 
     @property
     def particle_steps_per_second(self) -> float:
@@ -83,7 +89,11 @@ class Summary:
             f"energy {self.energy_initial:.6g} -> {self.energy_final:.6g} J "
             f"(change {de:+.4g} J); final momentum ({self.momentum_final[0]:.4g}, "
             f"{self.momentum_final[1]:.4g}) kg m/s",
-            f"{self.snapshots} snapshots in {self.output}",
+            f"largest |rho/rho0 - 1| {self.largest_density_deviation:.3g}, largest speed "
+            f"{self.largest_speed:.4g} m/s, closest approach of the fluid to a wall line "
+            f"{self.closest_wall_approach:.3g} m",
+            f"{self.snapshots} snapshots in {self.output}"
+            + (" (the last one is the last good state)" if self.stopped_by_guard else ""),
         ] + ([f"{self.ranks} ranks: {self.rebuilds} neighbour-list rebuilds, "
               f"{self.rebalances} rebalances, {self.migrated} particles migrated; "
               f"communication {self.comm_seconds:.2f} s "
@@ -139,6 +149,7 @@ class Simulation:
                              log=self.log)
         self.domain.distribute(self.fluid, self.walls)
         self.motions = [make_motion(case.motions[name]) for name in case.motions]
+        self.guard = Guard(case, self.par, limit, self.motions)
         self.walls_move = any(w.motion for w in case.walls)
         self.rates = Rates(self.par, self.walls, skin=skin,
                            origin=(self.box[0][0], self.box[1][0]), has_walls=bool(case.walls))
@@ -176,8 +187,12 @@ class Simulation:
                             arrange=self.rates.sort)
         self.rates.rebuild_lists(self.fluid)
 
-    def _sum(self, values):
-        return self.comm.allreduce(np.asarray(values, dtype=np.float64))
+    def _sum(self, values) -> np.ndarray:
+        """Sum over ranks, buffer-based (no pickling)."""
+        from mpi4py import MPI
+        buf = np.array(values, dtype=np.float64)
+        self.comm.Allreduce(MPI.IN_PLACE, buf, op=MPI.SUM)
+        return buf
 
     # ------------------------------------------------------------------ budgets
     def budget(self) -> dict:
@@ -221,20 +236,62 @@ class Simulation:
         self.last_snapshot_time = self.t
         return b
 
-    # ------------------------------------------------------------------ outflow
-    def _remove_outflow(self) -> None:
+    # ------------------------------------------------------------------ after a step
+    def _check_step(self, t_before: float) -> None:
+        """Guard and outflow after the step that ended at ``self.t``: one sum over
+        ranks of [trouble found, particles outside, their mass]; then either the
+        whole job stops at the last good state, or the outflow is removed."""
         f = self.fluid
         n = f.n_owned
+        finding = self.guard.inspect(f, self.t)
         (x0, x1), (y0, y1) = self.box
-        if budgets.count_outside(f.pos, n, x0, x1, y0, y1) == 0:
-            return
-        p = f.pos[:n]
-        keep = (p[:, 0] >= x0) & (p[:, 0] <= x1) & (p[:, 1] >= y0) & (p[:, 1] <= y1)
-        gone = ~keep
-        self.summary.removed += int(gone.sum())
-        self.summary.mass_removed += float(f.mass[:n][gone].sum())
-        f.keep_owned(keep)
-        self.domain.layout_changed = True
+        keep, out_mass = None, 0.0
+        if finding is None and budgets.count_outside(f.pos, n, x0, x1, y0, y1):
+            p = f.pos[:n]
+            keep = (p[:, 0] >= x0) & (p[:, 0] <= x1) & (p[:, 1] >= y0) & (p[:, 1] <= y1)
+            out_mass = float(f.mass[:n][~keep].sum())
+        out_local = 0 if keep is None else int(n - keep.sum())
+        trouble, out_count, out_mass = self._sum([finding is not None, out_local, out_mass])
+        limit = self.guard.outflow_limit(self.summary.fluid_particles)
+        if trouble == 0 and self.guard.enabled and out_count > limit:
+            finding = self.guard.outflow_finding(f, self.box, int(out_count), limit)
+            trouble = 1
+        if trouble:
+            self._stop(finding, t_before, undo=True)
+        if out_count:
+            self.summary.removed += int(out_count)
+            self.summary.mass_removed += out_mass
+            if keep is not None:
+                f.keep_owned(keep)
+            self.domain.layout_changed = True
+
+    def _stop(self, finding, t_failed: float, undo: bool) -> None:
+        """Every rank: report the step that failed (from ``t_failed``), write the
+        state it started from as the last good one, and raise :class:`GuardStop`."""
+        if finding is not None:
+            finding.rank = self.rank
+        chosen = pick(self.comm.allgather(finding))
+        failed_step = self.step if undo else self.step + 1
+        if undo:
+            self.stepper.undo_step(self.fluid)
+            self.t = t_failed
+            self.step -= 1
+            if self.walls_move:
+                self._move_walls(self.t)
+            self.stepper.start_step(self.fluid)   # halos and wall values of the restored state
+        where = f" on rank {chosen.rank}" if self.comm.Get_size() > 1 else ""
+        message = f"step {failed_step} from t = {t_failed:.6g} s{where}: {chosen.text}"
+        if self.last_snapshot_time != self.t:
+            self._write_snapshot()
+        index = self.writer.count - 1
+        message += (f"; the last good state (t = {self.t:.6g} s, step {self.step}) is "
+                    f"snapshot {index:06d} of {self.path}, marked last_good")
+        self.writer.mark(index, {"last_good": 1, "guard_message": message})
+        s = self.summary
+        s.stopped_by_guard, s.guard_message = True, message
+        self.progress.close()
+        self._finish()
+        raise GuardStop(message, s)
 
     # ------------------------------------------------------------------ loop
     def run(self) -> Summary:
@@ -252,7 +309,7 @@ class Simulation:
         interval = case.output.interval
         next_out = 1
         t_end = case.time.end
-        started = time.perf_counter()
+        self.started = time.perf_counter()
         dt = self.fixed_dt or self.initial_limit
         while self.t < t_end * (1.0 - 1e-12):
             if self.walls_move:
@@ -273,28 +330,39 @@ class Simulation:
             landing = self.t + dt >= t_target * (1.0 - 1e-12)
             if landing:
                 dt = t_target - self.t
+            elif self.fixed_dt is None and self.guard.enabled and dt < self.guard.dt_floor:
+                self._stop(self.guard.dt_finding(self.fluid, self.rates, self.par, case.time.cfl,
+                                                 case.time.force_factor, dt),
+                           self.t, undo=False)
+            t_before = self.t
             self.stepper.finish_step(self.fluid, dt, self.t)
             self.t = t_target if landing else self.t + dt
             self.step += 1
             if not landing:  # steps shortened to land on an output time do not count
                 s.dt_min = min(s.dt_min, dt)
             s.dt_max = max(s.dt_max, dt)
-            self._remove_outflow()
+            self._check_step(t_before)
             if self.step == 1:
-                s.first_step_seconds = time.perf_counter() - started
+                s.first_step_seconds = time.perf_counter() - self.started
             if landing and t_target == next_out * interval:
                 self._write_snapshot()
                 next_out += 1
             self.progress.update(self.t, self.step, dt)
-        s.wall_seconds = time.perf_counter() - started
         self.progress.close()
+        if self.t != self.last_snapshot_time:
+            self._write_snapshot()
+        return self._finish()
+
+    def _finish(self) -> Summary:
+        """Budgets, parallel and guard figures of the run so far, into the summary
+        and the file."""
+        s = self.summary
+        s.wall_seconds = time.perf_counter() - self.started
         s.steps = self.step
         end_budget = self.budget()
         s.mass_final = end_budget["fluid_mass"]
         s.energy_final = end_budget["total_energy"]
         s.momentum_final = tuple(float(v) for v in end_budget["momentum"])
-        if self.t != self.last_snapshot_time:
-            self._write_snapshot()
         s.dt_min = min(s.dt_min, s.dt_max)
         d = self.domain
         s.ranks = self.comm.Get_size()
@@ -303,6 +371,12 @@ class Simulation:
         s.comm_seconds = d.comm_seconds
         s.imbalance_mean = float(np.mean(d.imbalance_history))
         s.imbalance_max = float(np.max(d.imbalance_history))
+        g = self.guard
+        if g.enabled:
+            dev, speed, approach = _global_max(
+                self.comm, [g.largest_deviation, g.largest_speed, -g.closest_approach])
+            s.largest_density_deviation, s.largest_speed = dev, speed
+            s.closest_wall_approach = -approach if g.check_walls else math.nan
         self.writer.write_summary(s.as_attrs())
         return s
 
@@ -313,3 +387,10 @@ def _global_min(comm, value: float) -> float:
     buf = np.array([value])
     comm.Allreduce(MPI.IN_PLACE, buf, op=MPI.MIN)
     return float(buf[0])
+
+
+def _global_max(comm, values) -> np.ndarray:
+    from mpi4py import MPI
+    buf = np.array(values, dtype=np.float64)
+    comm.Allreduce(MPI.IN_PLACE, buf, op=MPI.MAX)
+    return buf

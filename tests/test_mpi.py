@@ -1,6 +1,7 @@
 """Runs under ``mpirun -n 2``: the same answers, bit for bit, as one rank."""
 
 import os
+import re
 import shutil
 import signal
 import subprocess
@@ -116,4 +117,22 @@ def test_sloshing_moving_walls_bitwise(tmp_path):
 def test_scene_smoke_two_ranks(tmp_path, case):
     serial, parallel, _ = run_both(tmp_path, CASES / f"{case}.yaml", "particles.dx=0.01",
                                    "time.end=0.002", "output.interval=0.001")
+    assert_identical(serial, parallel)
+
+
+def test_guard_stop_on_two_ranks_matches_serial(tmp_path):
+    # both ranks stop at the same step as a serial run, write the same last good
+    # state, and exit with the guard's status: no hang, no abort
+    args = [CASES / "dam_break.yaml", "--set", "particles.dx=0.02", "--set", "time.end=0.3",
+            "--set", "output.interval=0.02", "--set", "guard.max_speed=1.2"]
+    serial, parallel = tmp_path / "serial.h5", tmp_path / "parallel.h5"
+    r1 = run_cli(*args, "--output", serial)
+    r2 = mpirun("-m", "parsph", *args, "--output", parallel, timeout=300)
+    assert r1.returncode == 3 and r2.returncode == 3, r1.stderr + r2.stderr
+    stops = [ln for ln in r2.stderr.splitlines() if "stopped by the guard" in ln]
+    assert len(stops) == 1 and "on rank " in stops[0]
+    step = r"step \d+ from t = \S+ s"
+    assert re.search(step, r1.stderr).group(0) == re.search(step, stops[0]).group(0)
+    a, b = read_snapshot(serial, -1), read_snapshot(parallel, -1)
+    assert a["last_good"] == b["last_good"] == 1
     assert_identical(serial, parallel)

@@ -7,7 +7,10 @@ Layout::
     /snapshots/NNNNNN      attrs: time, step, and the budgets at that time
         position (N, 2)  velocity (N, 2)  density (N)  pressure (N)
         mass (N)         kind (N) int8    id (N) int64
-    /summary               attrs: written once the run has ended
+    /summary               attrs: written once the run has ended (or was
+                           stopped by the guard: ``stopped_by_guard``,
+                           ``guard_message``; the snapshot of the last good
+                           state then has ``last_good = 1``)
 
 Every rank writes its own particles into a contiguous slice of each dataset,
 the offsets given by an exclusive scan of the counts, collectively through
@@ -92,6 +95,14 @@ class SnapshotWriter:
                     elif n_local:
                         dset[offset:offset + n_local] = data
         self.count += 1
+
+    def mark(self, index: int, attrs: dict) -> None:
+        """Add attributes to snapshot ``index`` (0-based) already written."""
+        with self._open("a") as f:
+            if f is not None:
+                grp = f[f"snapshots/{index:06d}"]
+                for k, v in attrs.items():
+                    grp.attrs[k] = v
 
     def write_summary(self, attrs: dict) -> None:
         with self._open("a") as f:

@@ -1,0 +1,175 @@
+"""The run guard: after every step, look for the signs of a run going wrong and
+stop it, with a message a user can act on, before the output fills with garbage.
+
+Checks (``guard:`` in the case file):
+
+- a non-finite position, velocity or density;
+- a fluid particle faster than ``guard.max_speed`` (default c0: a weakly
+  compressible model is meaningless at Mach 1);
+- a density outside ``rho0 (1 +- guard.density_band)``;
+- a fluid particle behind a wall line (within the wall's length, the wall
+  where its motion has it at that time);
+- more than ``guard.outflow_per_step`` of the fluid leaving the domain in one
+  step (a flow resolved at a stable step moves each particle a fraction of h
+  per step, so only a thin sheet can leave at once; a burst is a blow-up);
+- the automatic step falling below ``guard.dt_floor``.
+
+Each rank inspects its own particles; the time loop sums the verdicts over
+ranks, so every rank stops at the same step. The state before the failed step
+is then written as the last snapshot, marked ``last_good``.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from . import config as cfg
+from .kernels import guard as kernels
+from .scene import _inward_normal, water_centre
+
+QUANTITY = {
+    kernels.NOT_FINITE: "non-finite value",
+    kernels.TOO_FAST: "speed",
+    kernels.DENSITY: "density",
+}
+WALL_CROSSING = 10
+OUTFLOW = 11
+DT_FLOOR = 12
+
+
+class GuardStop(RuntimeError):
+    """A run stopped by its guard; raised alike on every rank, after the last
+    good state and the summary were written."""
+
+    def __init__(self, message: str, summary):
+        super().__init__(message)
+        self.summary = summary
+
+
+@dataclass
+class Finding:
+    """What one rank found wrong at one step: ``code`` ranks the findings (the
+    smallest is reported when several ranks find something)."""
+    code: int
+    text: str
+    rank: int = 0
+
+    def key(self):
+        return (self.code, self.rank)
+
+
+class Guard:
+    def __init__(self, case: cfg.CaseConfig, par, initial_dt: float, motions: list):
+        g = case.guard
+        self.enabled = g.enabled
+        self.rho0 = par.rho0
+        self.band = g.density_band
+        self.max_speed = par.c0 if g.max_speed == cfg.AUTO else float(g.max_speed)
+        self.max_speed_auto = g.max_speed == cfg.AUTO
+        self.dt_floor = 0.01 * initial_dt if g.dt_floor == cfg.AUTO else float(g.dt_floor)
+        self.outflow_fraction = g.outflow_per_step
+        self.check_walls = g.wall_crossing and bool(case.walls)
+        centre = water_centre(case)
+        self.starts = np.array([w.start for w in case.walls], dtype=float).reshape(-1, 2)
+        self.ends = np.array([w.end for w in case.walls], dtype=float).reshape(-1, 2)
+        self.normals = np.array([_inward_normal(w, centre) for w in case.walls],
+                                dtype=float).reshape(-1, 2)
+        names = list(case.motions)
+        self.wall_motion = [motions[names.index(w.motion)] if w.motion else None
+                            for w in case.walls]
+        self.wall_names = [w.name or f"walls[{k}]" for k, w in enumerate(case.walls)]
+        # extremes seen on this rank (reduced over ranks for the summary)
+        self.largest_deviation = 0.0
+        self.largest_speed = 0.0
+        self.closest_approach = math.inf
+
+    def wall_lines(self, t: float):
+        """Wall ends where their motions have them at time t."""
+        starts, ends = self.starts.copy(), self.ends.copy()
+        for k, motion in enumerate(self.wall_motion):
+            if motion is not None:
+                shift = motion.displacement(t)
+                starts[k] += shift
+                ends[k] += shift
+        return starts, ends
+
+    def inspect(self, fluid, t: float) -> Finding | None:
+        """The owned fluid after a step that ended at time t; None if all is well."""
+        if not self.enabled:
+            return None
+        n = fluid.n_owned
+        code, i, value, deviation, speed = kernels.scan_fluid(
+            n, fluid.pos, fluid.vel, fluid.rho, self.rho0, self.band, self.max_speed)
+        if code == kernels.OK:
+            self.largest_deviation = max(self.largest_deviation, deviation)
+            self.largest_speed = max(self.largest_speed, speed)
+        else:
+            return Finding(code, self._describe(code, fluid, i, value))
+        if self.check_walls:
+            starts, ends = self.wall_lines(t)
+            d, i, w = kernels.wall_clearance(n, fluid.pos, starts, ends, self.normals)
+            self.closest_approach = min(self.closest_approach, d)
+            if d < 0.0:
+                return Finding(WALL_CROSSING, (
+                    f"fluid particle {fluid.ids[i]} at {_at(fluid.pos[i])} is {-d:.3g} m behind "
+                    f"wall {self.wall_names[w]!r} (guard.wall_crossing)"))
+        return None
+
+    def _describe(self, code, fluid, i, value) -> str:
+        who = f"fluid particle {fluid.ids[i]} at {_at(fluid.pos[i])}"
+        if code == kernels.NOT_FINITE:
+            return (f"{who} has a non-finite value: velocity {_at(fluid.vel[i])}, density "
+                    f"{fluid.rho[i]:.6g} (the run has blown up)")
+        if code == kernels.TOO_FAST:
+            limit = f"{self.max_speed:.4g} m/s" + (" = c0" if self.max_speed_auto else "")
+            return f"{who} has speed {value:.4g} m/s > guard.max_speed = {limit}"
+        return (f"{who} has density {fluid.rho[i]:.6g} kg/m^3: |rho/rho0 - 1| = {value:.4g} "
+                f"> guard.density_band = {self.band:g}")
+
+    def outflow_limit(self, fluid_total: int) -> int:
+        return max(1, int(math.floor(self.outflow_fraction * fluid_total)))
+
+    def outflow_finding(self, fluid, box, left: int, limit: int) -> Finding | None:
+        """Too many particles left the domain in one step: name the fastest one
+        leaving from this rank (None if none left from here)."""
+        (x0, x1), (y0, y1) = box
+        i = kernels.fastest_leaving(fluid.n_owned, fluid.pos, fluid.vel, x0, x1, y0, y1)
+        if i < 0:
+            return None
+        speed = float(np.hypot(*fluid.vel[i]))
+        return Finding(OUTFLOW, (
+            f"{left} fluid particles left the domain in one step > guard.outflow_per_step "
+            f"= {self.outflow_fraction:g} of the fluid (at most {limit}); the fastest, "
+            f"particle {fluid.ids[i]} at {_at(fluid.pos[i])}, at {speed:.4g} m/s"))
+
+    def dt_finding(self, fluid, rates, par, cfl, force_factor, dt: float) -> Finding | None:
+        """The automatic step fell below the floor: name the particle that sets
+        it, on the rank that owns it (None elsewhere)."""
+        n = fluid.n_owned
+        if n == 0:
+            return None
+        i, local = kernels.limiting_particle(n, par.h, rates.acc, rates.state, rates.mu_max,
+                                             cfl, force_factor)
+        if i < 0 or local > dt:
+            return None
+        acc = float(np.hypot(*rates.acc[i]))
+        return Finding(DT_FLOOR, (
+            f"the time step fell to {dt:.3g} s < guard.dt_floor = {self.dt_floor:.3g} s, set by "
+            f"fluid particle {fluid.ids[i]} at {_at(fluid.pos[i])} (acceleration {acc:.4g} "
+            f"m/s^2, sound speed {rates.state[i, 7]:.4g} m/s, viscous rate "
+            f"{rates.mu_max[i]:.4g} m/s)"))
+
+
+def pick(findings: list) -> Finding:
+    """The finding to report when several ranks found something."""
+    found = [f for f in findings if f is not None]
+    if not found:   # cannot happen unless ranks disagree on a limit
+        return Finding(99, "trouble reported, but no rank could name a particle")
+    return min(found, key=Finding.key)
+
+
+def _at(v) -> str:
+    return f"({v[0]:.6g}, {v[1]:.6g})"

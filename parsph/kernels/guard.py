@@ -1,0 +1,117 @@
+"""Per-step health checks of the owned fluid: the numbers the run guard acts on.
+
+Each kernel makes one pass over the owned particles and returns the worst
+offender, so the check costs a small fraction of one rate evaluation.
+"""
+
+import math
+
+from . import jit
+
+#: What a scan found, most serious first; 0 = nothing wrong.
+OK = 0
+NOT_FINITE = 1
+TOO_FAST = 2
+DENSITY = 3
+
+
+@jit
+def scan_fluid(n_owned, pos, vel, rho, rho0, band, max_speed):
+    """Look for the first non-finite particle, else the fastest one above
+    ``max_speed``, else the largest density deviation |rho / rho0 - 1| above
+    ``band``.
+
+    Returns ``(code, index, value, largest deviation, largest speed)``; the last
+    two are over all owned particles (they feed the run's summary)."""
+    worst_dev = 0.0
+    worst_dev_i = -1
+    worst_speed = 0.0
+    worst_speed_i = -1
+    for i in range(n_owned):
+        x = pos[i, 0]
+        y = pos[i, 1]
+        u = vel[i, 0]
+        v = vel[i, 1]
+        r = rho[i]
+        # x - x == 0 only for finite x: one test catches NaN and both infinities
+        if not (x - x == 0.0 and y - y == 0.0 and u - u == 0.0 and v - v == 0.0
+                and r - r == 0.0):
+            return NOT_FINITE, i, math.nan, math.nan, math.nan
+        speed = math.sqrt(u * u + v * v)
+        if speed > worst_speed:
+            worst_speed = speed
+            worst_speed_i = i
+        dev = abs(r / rho0 - 1.0)
+        if dev > worst_dev:
+            worst_dev = dev
+            worst_dev_i = i
+    if worst_speed > max_speed:
+        return TOO_FAST, worst_speed_i, worst_speed, worst_dev, worst_speed
+    if worst_dev > band:
+        return DENSITY, worst_dev_i, worst_dev, worst_dev, worst_speed
+    return OK, -1, 0.0, worst_dev, worst_speed
+
+
+@jit
+def wall_clearance(n_owned, pos, starts, ends, normals):
+    """Smallest signed distance of an owned particle to a wall line, over the
+    particles whose foot lies within the wall's length: positive on the water
+    side, negative behind the wall. Returns ``(distance, particle, wall)``;
+    ``(inf, -1, -1)`` when no particle is over any wall."""
+    best = math.inf
+    best_i = -1
+    best_w = -1
+    for w in range(starts.shape[0]):
+        ax = starts[w, 0]
+        ay = starts[w, 1]
+        tx = ends[w, 0] - ax
+        ty = ends[w, 1] - ay
+        length2 = tx * tx + ty * ty
+        nx = normals[w, 0]
+        ny = normals[w, 1]
+        for i in range(n_owned):
+            rx = pos[i, 0] - ax
+            ry = pos[i, 1] - ay
+            along = rx * tx + ry * ty
+            if along < 0.0 or along > length2:
+                continue
+            d = rx * nx + ry * ny
+            if d < best:
+                best = d
+                best_i = i
+                best_w = w
+    return best, best_i, best_w
+
+
+@jit
+def fastest_leaving(n_owned, pos, vel, x0, x1, y0, y1):
+    """Index of the fastest owned particle outside the box, -1 if none."""
+    best = -1.0
+    best_i = -1
+    for i in range(n_owned):
+        x = pos[i, 0]
+        y = pos[i, 1]
+        if x >= x0 and x <= x1 and y >= y0 and y <= y1:
+            continue
+        s = vel[i, 0] * vel[i, 0] + vel[i, 1] * vel[i, 1]
+        if s > best:
+            best = s
+            best_i = i
+    return best_i
+
+
+@jit
+def limiting_particle(n_owned, h, acc, state, mu_max, cfl, force_factor):
+    """Index of the owned particle that sets the stable step (see
+    :func:`parsph.kernels.stepping.stable_dt`), and that step."""
+    dt = math.inf
+    which = -1
+    for i in range(n_owned):
+        dt_i = cfl * h / (state[i, 7] + mu_max[i])
+        a2 = acc[i, 0] * acc[i, 0] + acc[i, 1] * acc[i, 1]
+        if a2 > 0.0:
+            dt_i = min(dt_i, force_factor * math.sqrt(h / math.sqrt(a2)))
+        if dt_i < dt:
+            dt = dt_i
+            which = i
+    return which, dt

@@ -1,0 +1,167 @@
+"""The run guard: each check stops a run with a message naming the step, time,
+particle, quantity and limit, and leaves the last good state in the file."""
+
+import math
+import re
+
+import h5py
+import numpy as np
+import pytest
+
+from conftest import CASES, run_cli
+from parsph.io import read_attrs, read_snapshot, snapshot_names
+from parsph.kernels import guard as kernels
+from parsph.kernels import stepping
+
+# ------------------------------------------------------------------ kernels
+
+
+def _fluid(n=5):
+    pos = np.column_stack([np.linspace(0.1, 0.5, n), np.full(n, 0.1)])
+    return pos, np.zeros((n, 2)), np.full(n, 1000.0)
+
+
+@pytest.mark.parametrize("field,row,value", [
+    ("pos", (2, 0), math.nan), ("vel", (3, 1), math.inf), ("rho", (4,), -math.inf)])
+def test_scan_finds_non_finite_values(field, row, value):
+    pos, vel, rho = _fluid()
+    {"pos": pos, "vel": vel, "rho": rho}[field][row] = value
+    code, i, *_ = kernels.scan_fluid(len(rho), pos, vel, rho, 1000.0, 0.1, 10.0)
+    assert code == kernels.NOT_FINITE and i == row[0]
+
+
+def test_scan_finds_the_fastest_and_the_densest():
+    pos, vel, rho = _fluid()
+    vel[1] = (3.0, 4.0)
+    rho[3] = 1150.0
+    rho[2] = 880.0
+    code, i, value, dev, speed = kernels.scan_fluid(5, pos, vel, rho, 1000.0, 0.1, 4.9)
+    assert (code, i, value) == (kernels.TOO_FAST, 1, 5.0)
+    code, i, value, dev, speed = kernels.scan_fluid(5, pos, vel, rho, 1000.0, 0.1, 6.0)
+    assert (code, i) == (kernels.DENSITY, 3) and value == pytest.approx(0.15)
+    code, i, value, dev, speed = kernels.scan_fluid(5, pos, vel, rho, 1000.0, 0.2, 6.0)
+    assert code == kernels.OK and dev == pytest.approx(0.15) and speed == 5.0
+    # only owned entries are looked at
+    rho[4] = math.nan
+    assert kernels.scan_fluid(4, pos, vel, rho, 1000.0, 0.2, 6.0)[0] == kernels.OK
+
+
+def test_wall_clearance_signed_and_within_length():
+    floor = (np.array([[0.0, 0.0]]), np.array([[1.0, 0.0]]), np.array([[0.0, 1.0]]))
+    pos = np.array([[0.5, 0.02], [0.3, -0.001], [1.5, -0.5]])   # the last is past the end
+    d, i, w = kernels.wall_clearance(3, pos, *floor)
+    assert (i, w) == (1, 0) and d == pytest.approx(-0.001)
+    d, i, w = kernels.wall_clearance(1, pos, *floor)
+    assert d == pytest.approx(0.02)
+    d, i, w = kernels.wall_clearance(1, pos[2:], *floor)
+    assert (d, i, w) == (math.inf, -1, -1)
+
+
+def test_limiting_particle_matches_the_stable_step():
+    rng = np.random.default_rng(1)
+    n = 50
+    acc = rng.normal(size=(n, 2)) * 50
+    state = np.zeros((n, 8))
+    state[:, 7] = 20 + rng.random(n)
+    mu = rng.random(n)
+    i, dt = kernels.limiting_particle(n, 0.01, acc, state, mu, 0.25, 0.25)
+    assert dt == stepping.stable_dt(n, 0.01, acc, state, mu, 0.25, 0.25)
+    assert 0 <= i < n
+
+
+# ------------------------------------------------------------------ runs
+
+DAM = CASES / "dam_break.yaml"
+QUICK = ("particles.dx=0.02", "time.end=0.3", "output.interval=0.02")
+
+
+def run_guarded(tmp_path, *overrides):
+    out = tmp_path / "run.h5"
+    args = [DAM, "--output", out]
+    for o in QUICK + overrides:
+        args += ["--set", o]
+    return run_cli(*args), out
+
+
+def assert_stopped(r, out, *phrases):
+    """Exit 3, one message with step, time, particle id and the phrases, the
+    last snapshot marked last_good at the time the message names."""
+    assert r.returncode == 3, r.stdout + r.stderr
+    lines = [ln for ln in r.stderr.splitlines() if "stopped by the guard" in ln]
+    assert len(lines) == 1, r.stderr
+    msg = lines[0]
+    assert "Traceback" not in r.stderr
+    m = re.search(r"step (\d+) from t = (\S+) s", msg)
+    assert m, msg
+    for phrase in phrases:
+        assert phrase in msg, msg
+    last = read_snapshot(out, -1)
+    assert last["last_good"] == 1 and last["guard_message"] in msg
+    good = re.search(r"last good state \(t = (\S+) s, step (\d+)\)", msg)
+    assert float(good.group(1)) == pytest.approx(last["time"], rel=1e-5, abs=1e-12)
+    assert int(good.group(2)) == last["step"] == int(m.group(1)) - 1
+    for key in ("position", "velocity", "density", "pressure"):
+        assert np.isfinite(last[key]).all()
+    summary = read_attrs(out, "summary")
+    assert summary["stopped_by_guard"] and summary["guard_message"] in msg
+    # only the last snapshot is marked
+    with h5py.File(out, "r") as f:
+        marked = [n for n in f["snapshots"] if "last_good" in f["snapshots"][n].attrs]
+    assert marked == [snapshot_names(out)[-1]]
+    return msg, last
+
+
+def test_density_band(tmp_path):
+    r, out = run_guarded(tmp_path, "guard.density_band=0.02")
+    msg, last = assert_stopped(r, out, "density", "guard.density_band = 0.02", "fluid particle ")
+    value = float(re.search(r"\|rho/rho0 - 1\| = (\S+)", msg).group(1))
+    assert value > 0.02
+    # the last good state is within the band
+    fluid = last["kind"] == 0
+    assert np.abs(last["density"][fluid] / 1000.0 - 1.0).max() <= 0.02
+
+
+def test_speed_limit(tmp_path):
+    r, out = run_guarded(tmp_path, "guard.max_speed=1.0")
+    msg, last = assert_stopped(r, out, "speed", "guard.max_speed = 1 m/s")
+    fluid = last["kind"] == 0
+    assert np.linalg.norm(last["velocity"][fluid], axis=1).max() <= 1.0
+
+
+def test_wall_crossing(tmp_path):
+    # a Lennard-Jones wall a thousand times too weak lets water through the floor
+    r, out = run_guarded(tmp_path, "boundary.strength=0.005")
+    msg, last = assert_stopped(r, out, "behind wall '", "guard.wall_crossing")
+    assert "behind wall 'floor'" in msg or "behind wall 'left wall'" in msg
+    fluid = last["position"][last["kind"] == 0]
+    assert fluid[:, 1].min() >= 0.0 and fluid[:, 0].min() >= 0.0
+
+
+def test_outflow_burst(tmp_path):
+    r, out = run_guarded(tmp_path, "domain.x=[-0.05,0.6]", "guard.outflow_per_step=0.001")
+    assert_stopped(r, out, "left the domain in one step", "guard.outflow_per_step = 0.001",
+                   "the fastest, particle ")
+
+
+def test_dt_floor(tmp_path):
+    r, out = run_guarded(tmp_path, "guard.dt_floor=0.00025")
+    msg, last = assert_stopped(r, out, "the time step fell to", "guard.dt_floor = 0.00025 s",
+                               "set by fluid particle ")
+
+
+def test_guard_off_runs_to_the_end(tmp_path):
+    r, out = run_guarded(tmp_path, "guard.enabled=false", "guard.density_band=0.001")
+    assert r.returncode == 0, r.stderr
+    assert read_snapshot(out, -1)["time"] == pytest.approx(0.3)
+
+
+def test_clean_run_reports_its_extremes(tmp_path):
+    r, out = run_guarded(tmp_path)
+    assert r.returncode == 0, r.stderr
+    s = read_attrs(out, "summary")
+    assert not s["stopped_by_guard"]
+    assert 0.0 < s["largest_density_deviation"] < 0.1
+    # the fluid starts dx/2 = 0.01 m from the walls and comes no closer than r0 / 2
+    assert 0.0025 < s["closest_wall_approach"] <= 0.01
+    assert 1.0 < s["largest_speed"] < 5.0
+    assert "closest approach of the fluid to a wall line" in r.stdout
