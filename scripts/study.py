@@ -3,6 +3,7 @@
 
     python scripts/study.py SCENE --dx 0.02 0.01 0.005 [--variant NAME | NAME=KEY=VAL,KEY=VAL ...]
                             [--set KEY=VAL ...] [--ranks N] [--out DIR] [--results DIR] [--reuse]
+                            [--dx-for NAME=DX,DX ...] [--timeout S]
 
 SCENE is one of dam_break, still_water, wave_maker, sloshing, gravity_wave.
 Every (variant, dx) is one run of ``python -m parsph cases/SCENE.yaml`` (under
@@ -30,13 +31,17 @@ empty errors. Writes DIR/SCENE.csv and DIR/SCENE.png (error against the loop
 wall time, first step excluded, log-log, each point labelled with its dx;
 the legend gives the observed order p, the least-squares slope of log error
 against log dx, and the slope against log time) and prints the table.
-Output files are DIR/SCENE_VARIANT_dxDX.h5 (default DIR: study_SCENE/);
-``--reuse`` keeps those that already hold a /summary. Each rank uses
-NUMBA_NUM_THREADS threads (1 unless set).
+Output files are DIR/SCENE_VARIANT_dxDX.h5 (default DIR: study_SCENE/), each
+with a .log (the run's output) and a .json record (its overrides, exit status
+and outcome). ``--reuse`` keeps the files that already hold a /summary, and
+the recorded outcome of a run that stopped, unless the record shows other
+overrides or ranks. ``--dx-for NAME=DX,DX`` gives a variant its own ladder.
+Each rank uses NUMBA_NUM_THREADS threads (1 unless set).
 """
 
 import argparse
 import csv
+import json
 import math
 import os
 import re
@@ -272,24 +277,39 @@ def run_parsph(case, overrides, out, ranks, timeout):
         return None, stdout, stderr
 
 
+def read_record(path):
+    """The record a run left beside its output file (its overrides, ranks, exit
+    status and outcome), None if there is none."""
+    try:
+        return json.loads(Path(path).read_text())
+    except (OSError, ValueError):
+        return None
+
+
 def study(scene_name, dxs, variants, sets=(), ranks=1, out_dir=None, reuse=False,
-          timeout=3600.0, log=print):
-    """Run (or reuse) every (variant, dx) and measure it; returns the rows."""
+          timeout=3600.0, log=print, ladders=None):
+    """Run (or reuse) every (variant, dx) and measure it; returns the rows.
+    ``ladders`` maps a variant to its own list of dx instead of ``dxs``."""
     scene = SCENES[scene_name]
     case = ROOT / "cases" / f"{scene_name}.yaml"
     out_dir = Path(out_dir or f"study_{scene_name}")
     out_dir.mkdir(parents=True, exist_ok=True)
     rows = []
     for variant, var_sets in variants.items():
-        for dx in dxs:
+        for dx in (ladders or {}).get(variant, dxs):
             stem = f"{scene_name}_{variant}_dx{dx:g}" + (f"_r{ranks}" if ranks > 1 else "")
             path = out_dir / f"{stem}.h5"
             row = {"scene": scene_name, "variant": variant, "dx": dx, "ranks": ranks}
             overrides = [*scene.settings, "output.progress=false", *var_sets, *sets,
                          f"particles.dx={dx}"]
-            if reuse and has_summary(path):
+            record = read_record(out_dir / f"{stem}.json")
+            same = record is None or (record.get("overrides") == overrides
+                                      and record.get("ranks") == ranks)
+            if reuse and same and has_summary(path):
                 log(f"{stem}: reusing {path}")
-                status = 0
+            elif reuse and same and record and record.get("status") != 0:
+                log(f"{stem}: reusing the recorded outcome of the same run")
+                row["outcome"] = record["outcome"]
             else:
                 path.unlink(missing_ok=True)
                 log(f"{stem}: running" + (f" on {ranks} ranks" if ranks > 1 else "") + " ...")
@@ -301,6 +321,9 @@ def study(scene_name, dxs, variants, sets=(), ranks=1, out_dir=None, reuse=False
                     row["outcome"] = f"stopped: timeout after {timeout:g} s"
                 elif status != 0:
                     row["outcome"] = f"stopped: {last_message(stderr)}"
+                (out_dir / f"{stem}.json").write_text(json.dumps(
+                    {"overrides": overrides, "ranks": ranks, "status": status,
+                     "outcome": row.get("outcome", "ok")}, indent=1) + "\n")
             if "outcome" not in row and not has_summary(path):
                 row["outcome"] = "stopped: no /summary in the output file"
             if "outcome" not in row:
@@ -436,6 +459,9 @@ def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("scene", choices=list(SCENES))
     ap.add_argument("--dx", type=float, nargs="+", required=True, help="particle spacings, m")
+    ap.add_argument("--dx-for", action="append", default=[], metavar="NAME=DX,DX",
+                    help="this variant's own ladder instead of --dx (e.g. to leave the "
+                         "finest spacing out for an expensive variant); may be repeated")
     ap.add_argument("--variant", nargs="+", action="extend", default=[], metavar="SPEC",
                     help=f"built-in ({', '.join(BUILTIN_VARIANTS)}) or NAME=KEY=VAL,KEY=VAL; "
                          "'paper' (the case as it is) always runs")
@@ -454,11 +480,20 @@ def main(argv=None):
         variants = parse_variants(args.variant)
     except ValueError as err:
         ap.error(str(err))
+    ladders = {}
+    for spec in args.dx_for:
+        name, _, values = spec.partition("=")
+        try:
+            ladders[name] = [float(v) for v in values.split(",") if v.strip()]
+        except ValueError:
+            ap.error(f"--dx-for {spec!r}: expected NAME=DX,DX,...")
+        if name not in variants or not ladders[name]:
+            ap.error(f"--dx-for {spec!r}: no such variant, or no dx")
     if args.ranks < 1:
         ap.error("--ranks must be at least 1")
     out_dir = Path(args.out or f"study_{args.scene}")
     rows = study(args.scene, args.dx, variants, args.sets, args.ranks, out_dir, args.reuse,
-                 args.timeout, log=lambda m: print(m, flush=True))
+                 args.timeout, log=lambda m: print(m, flush=True), ladders=ladders)
     csv_path, png_path = out_dir / f"{args.scene}.csv", out_dir / f"{args.scene}.png"
     write_csv(rows, csv_path, args.scene)
     plot(rows, png_path, args.scene)

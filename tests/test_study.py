@@ -66,14 +66,22 @@ def test_reuse_skips_finished_runs(dam_break_study):
 
 
 def test_failed_run_is_an_outcome_not_a_crash(tmp_path):
-    r = run_study("dam_break", "--dx", 0.04, "--set", "particles.kernel=nope",
-                  "--out", tmp_path, timeout=120)
+    args = ["dam_break", "--dx", 0.04, "--set", "particles.kernel=nope", "--out", tmp_path]
+    r = run_study(*args, timeout=120)
     assert r.returncode == 0, r.stderr
     (row,) = read_rows(tmp_path / "dam_break.csv")
     assert row["outcome"].startswith("stopped: parsph: error: particles.kernel")
     assert row["front_rms_raw"] == "" and row["wall_seconds"] == ""
     assert "n/a" in r.stdout
     assert (tmp_path / "dam_break.png").exists()
+    # --reuse keeps the recorded outcome of the same run; --dx-for gives a variant its ladder
+    r = run_study(*args, "--reuse", "--dx-for", "paper=0.04,0.03", timeout=120)
+    assert r.returncode == 0, r.stderr
+    assert "dx0.04: reusing the recorded outcome" in r.stdout
+    assert "dx0.03: running" in r.stdout
+    rows = read_rows(tmp_path / "dam_break.csv")
+    assert [float(x["dx"]) for x in rows] == [0.04, 0.03]
+    assert all(x["outcome"] == row["outcome"] for x in rows)
 
 
 def test_fit_recovers_a_known_slope():
