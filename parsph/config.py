@@ -97,6 +97,9 @@ class ParticleConfig:
     h_factor: float = number(1.3, "smoothing length h = h_factor dx", ge=0.5, le=3.0)
     kernel: str = text("cubic_spline", "smoothing kernel, support 2h",
                        choices=("cubic_spline", "wendland_c2"))
+    wall_clearance: typing.Union[float, str] = number(
+        AUTO, "no water particle is created closer than this to a wall line, m; 'auto' = dx / 2",
+        gt=0.0, auto=True)
     skin: float = number(0.3, "Verlet-list skin in units of h (lists are rebuilt when a particle "
                          "has moved half of it); 0 rebuilds them at every evaluation", ge=0.0,
                          le=2.0)
@@ -209,8 +212,9 @@ class GuardConfig:
     enabled: bool = flag(True, "check the fluid after every step and stop the run, with the last "
                          "good state written, when one of the checks below fails")
     density_band: float = number(
-        0.1, "stop when a fluid density leaves rho0 (1 +- density_band); weakly compressible "
-        "flow stays within about 0.01", gt=0.0, lt=1.0)
+        0.3, "stop when a fluid density leaves rho0 (1 +- density_band); weakly compressible "
+        "flow stays within about 0.01; 0.3 is DualSPHysics' valid range for water, "
+        "700 to 1300 kg/m^3", gt=0.0, lt=1.0)
     max_speed: typing.Union[float, str] = number(
         AUTO, "stop when a fluid particle is faster than this, m/s; 'auto' = c0 (Mach 1)",
         gt=0.0, auto=True)

@@ -98,16 +98,20 @@ def build_fluid(case: CaseConfig, par: Parameters, first_id: int = 0) -> Particl
     carries the volume dx^2: m = rho dx^2.
     """
     blocks = []
+    clearance = case.particles.wall_clearance
+    clearance = 0.5 * par.dx if clearance == AUTO else float(clearance)
     for k, b in enumerate(case.fluid):
         top = b.y[1] + b.hump_height
         xs, ys = np.meshgrid(lattice(*b.x, par.dx), lattice(b.y[0], top, par.dx), indexing="xy")
         p = np.column_stack([xs.ravel(), ys.ravel()])
         p = p[p[:, 1] < surface_height(b, p[:, 0])]
         # water fills what is in front of the walls, half a spacing clear of them
-        p = p[~behind_walls(p, case, 0.5 * par.dx * (1.0 - 1e-9))]
+        # unless asked otherwise
+        p = p[~behind_walls(p, case, clearance * (1.0 - 1e-9))]
         if len(p) == 0:
             raise CaseError(f"fluid[{k}] = x {list(b.x)}, y {list(b.y)}: no water left: "
-                            "it is all behind (or within dx / 2 of) the walls")
+                            f"it is all behind (or within particles.wall_clearance = "
+                            f"{clearance:g} m of) the walls")
         blocks.append(p)
     pos = np.concatenate(blocks) if blocks else np.empty((0, 2))
     surface = np.full(len(pos), -np.inf)

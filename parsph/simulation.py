@@ -58,6 +58,7 @@ class Summary:
     largest_speed: float = math.nan
     closest_wall_approach: float = math.nan
     stopped_by_guard: bool = False
+    fixed_dt_ratio: float = math.nan
     guard_message: str = ""
 
     @property
@@ -92,6 +93,10 @@ class Summary:
             f"largest |rho/rho0 - 1| {self.largest_density_deviation:.3g}, largest speed "
             f"{self.largest_speed:.4g} m/s, closest approach of the fluid to a wall line "
             f"{self.closest_wall_approach:.3g} m",
+            *([f"the fixed time step reached {self.fixed_dt_ratio:.3g} times the stable "
+               f"estimate of the flow" + (" (above 1: consider time.dt: auto)"
+                                          if self.fixed_dt_ratio > 1 else "")]
+              if math.isfinite(self.fixed_dt_ratio) else []),
             f"{self.snapshots} snapshots in {self.output}"
             + (" (the last one is the last good state)" if self.stopped_by_guard else ""),
         ] + ([f"{self.ranks} ranks: {self.rebuilds} neighbour-list rebuilds, "
@@ -310,6 +315,7 @@ class Simulation:
         next_out = 1
         t_end = case.time.end
         self.started = time.perf_counter()
+        self.fixed_ratio = 0.0
         dt = self.fixed_dt or self.initial_limit
         while self.t < t_end * (1.0 - 1e-12):
             if self.walls_move:
@@ -320,6 +326,12 @@ class Simulation:
                 self._rebuild()
             self.stepper.start_step(self.fluid, halo_fresh=rebuilt)
             dt = self.fixed_dt
+            if dt is not None and self.fluid.n_owned:
+                # a fixed step is not adapted: watch how close the flow takes it
+                # to the limit (the largest ratio over ranks is taken at the end)
+                local = stable_dt(self.par, self.rates, self.fluid.n_owned, case.time.cfl,
+                                  case.time.force_factor)
+                self.fixed_ratio = max(self.fixed_ratio, dt / local)
             if dt is None:
                 dt = stable_dt(self.par, self.rates, self.fluid.n_owned, case.time.cfl,
                                case.time.force_factor)
@@ -371,6 +383,8 @@ class Simulation:
         s.comm_seconds = d.comm_seconds
         s.imbalance_mean = float(np.mean(d.imbalance_history))
         s.imbalance_max = float(np.max(d.imbalance_history))
+        if self.fixed_dt is not None:
+            s.fixed_dt_ratio = float(_global_max(self.comm, [self.fixed_ratio])[0])
         g = self.guard
         if g.enabled:
             dev, speed, approach = _global_max(

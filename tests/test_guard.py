@@ -165,3 +165,15 @@ def test_clean_run_reports_its_extremes(tmp_path):
     assert 0.0025 < s["closest_wall_approach"] <= 0.01
     assert 1.0 < s["largest_speed"] < 5.0
     assert "closest approach of the fluid to a wall line" in r.stdout
+
+
+def test_fixed_step_reports_how_close_the_flow_took_it_to_the_limit(tmp_path):
+    # 0.95 of the initial limit is accepted, but as the water speeds up the
+    # viscous and force limits shrink below it
+    r, out = run_guarded(tmp_path, "time.dt=0.00025")
+    assert r.returncode == 0, r.stderr
+    ratio = read_attrs(out, "summary")["fixed_dt_ratio"]
+    assert 0.25e-3 / 0.264e-3 < ratio < 2.0
+    assert "the fixed time step reached" in r.stdout
+    r, out = run_guarded(tmp_path)
+    assert math.isnan(read_attrs(out, "summary")["fixed_dt_ratio"])

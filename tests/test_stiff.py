@@ -1,0 +1,66 @@
+"""Stiff and extreme cases, coarse and short (scripts/stiff_cases.py --quick):
+each runs stably or is stopped by the guard with its message; none ends in a
+traceback, NaN or a hang."""
+
+import shutil
+import sys
+
+import pytest
+
+from conftest import ROOT
+
+sys.path.insert(0, str(ROOT / "scripts"))
+import stiff_cases  # noqa: E402
+
+pytestmark = pytest.mark.slow
+
+
+@pytest.fixture(scope="module")
+def outcomes(tmp_path_factory):
+    work = tmp_path_factory.mktemp("stiff")
+    chosen = [c for c in stiff_cases.CATALOGUE
+              if c.ranks == 1 or shutil.which("mpirun") is not None]
+    done = {c.name: stiff_cases.run_case(c, quick=True, workdir=work, timeout=600)
+            for c in chosen}
+    print("\n".join(stiff_cases.table(list(done.values()))))
+    return done
+
+
+def test_no_case_fails(outcomes):
+    for name, o in outcomes.items():
+        assert o.ok, f"{name}: {o.status} {o.message} {o.checks}"
+        assert o.status in ("ran", "stopped", "refused")
+
+
+def test_runs_that_finish_pass_their_checks(outcomes):
+    for name, o in outcomes.items():
+        if o.status != "ran":
+            continue
+        assert "output finite" in o.checks and "no penetration" in o.checks, name
+        assert o.deviation <= 0.3 and o.approach > 0.0, name
+        if o.case.fixed_walls:
+            assert "energy bounded" in o.checks, name
+
+
+def test_stopped_runs_say_why(outcomes):
+    for name, o in outcomes.items():
+        if o.status == "stopped":
+            assert o.returncode == 3
+            assert "step " in o.message and "guard." in o.message, name
+            assert "last good state" in o.message, name
+
+
+def test_fixed_step_either_side_of_the_limit(outcomes):
+    assert outcomes["dt_over"].status == "refused"
+    assert "time.dt" in outcomes["dt_over"].message
+    assert "above the stable limit" in outcomes["dt_over"].message
+    assert outcomes["dt_under"].status == "ran"
+
+
+def test_stiffer_water_compresses_less(outcomes):
+    # density deviations scale as (v / c0)^2 and g H / c0^2: four times c0 should
+    # give far smaller deviations than the same scene at the usual c0 (16x in
+    # theory; 4x asked)
+    c40, c10 = outcomes["c40"], outcomes["dt_under"]
+    assert c40.status == "ran" and c10.status == "ran"
+    assert c40.deviation < 0.25 * c10.deviation
