@@ -2,12 +2,17 @@
 """Throughput of the dam break at the paper's resolution and at 4x the particles.
 
     NUMBA_NUM_THREADS=1 python scripts/bench.py [--end 0.15] [--record]
+    NUMBA_NUM_THREADS=1 python scripts/bench.py --guard-cost [--record]
 
 Prints, per resolution: particles, steps, wall seconds and particle-steps per
 second (fluid particles, and all particles), with the numba compile time
 measured apart (a fresh, private kernel cache is used, so compilation is real
 and is not counted in the runs). ``--record`` also writes the table to
 scripts/results/bench.txt.
+
+``--guard-cost`` instead times each resolution with the run guard on and off,
+alternately, three times each, and reports the ratio of the median loop times
+(scripts/results/guard_cost.txt with ``--record``).
 """
 
 import argparse
@@ -28,6 +33,8 @@ def main():
                     help="particle spacings to run (default: paper's and half of it)")
     ap.add_argument("--boundary", default="lennard_jones", choices=["lennard_jones", "dummy"])
     ap.add_argument("--record", action="store_true", help="write scripts/results/bench.txt")
+    ap.add_argument("--guard-cost", action="store_true",
+                    help="time the run guard: on and off, alternately, three times each")
     args = ap.parse_args()
 
     cache = tempfile.mkdtemp(prefix="parsph-bench-cache-")
@@ -54,6 +61,21 @@ def main():
              f"numba compile (cold cache, tiny run): {compile_s:.1f} s",
              f"{'dx':>8} {'fluid':>7} {'total':>7} {'steps':>6} {'wall_s':>8} "
              f"{'Mfluid-ps/s':>12} {'Mall-ps/s':>10}"]
+    if args.guard_cost:
+        lines[2:] = [f"{'dx':>8} {'fluid':>7} {'steps':>6} {'on_s':>8} {'off_s':>8} "
+                     f"{'on/off':>7}"]
+        for dx in args.dx:
+            base = [f"time.end={args.end}", f"particles.dx={dx}", f"output.interval={args.end}"]
+            loops = {True: [], False: []}
+            for _ in range(3):
+                for on in (True, False):
+                    s = run(base + [f"guard.enabled={str(on).lower()}"])
+                    loops[on].append(s.wall_seconds - s.first_step_seconds)
+            on_s, off_s = sorted(loops[True])[1], sorted(loops[False])[1]
+            lines.append(f"{dx:8.5f} {s.fluid_particles:7d} {s.steps:6d} {on_s:8.2f} "
+                         f"{off_s:8.2f} {on_s / off_s:7.3f}")
+        _report(lines, "guard_cost.txt" if args.record else None)
+        return
     for dx in args.dx:
         s = run([f"time.end={args.end}", f"particles.dx={dx}", f"output.interval={args.end}"])
         loop = s.wall_seconds - s.first_step_seconds
@@ -61,10 +83,14 @@ def main():
         lines.append(f"{dx:8.5f} {s.fluid_particles:7d} {s.particles:7d} {s.steps:6d} "
                      f"{s.wall_seconds:8.2f} {s.particle_steps_per_second / 1e6:12.3f} "
                      f"{all_rate / 1e6:10.3f}")
+    _report(lines, "bench.txt" if args.record else None)
+
+
+def _report(lines, record):
     text = "\n".join(lines)
     print(text)
-    if args.record:
-        path = ROOT / "scripts" / "results" / "bench.txt"
+    if record:
+        path = ROOT / "scripts" / "results" / record
         path.write_text(text + "\n")
         print(f"recorded in {path}", file=sys.stderr)
 
