@@ -136,3 +136,15 @@ def test_guard_stop_on_two_ranks_matches_serial(tmp_path):
     a, b = read_snapshot(serial, -1), read_snapshot(parallel, -1)
     assert a["last_good"] == b["last_good"] == 1
     assert_identical(serial, parallel)
+
+
+def test_outflow_counted_over_all_ranks(tmp_path):
+    # water leaves the short domain on the far rank: the counts in the snapshots
+    # are the totals over ranks, as in a serial run
+    serial, parallel, _ = run_both(tmp_path, CASES / "dam_break.yaml", "particles.dx=0.02",
+                                   "time.end=0.5", "output.interval=0.05", "domain.x=[-0.05,0.6]")
+    assert_identical(serial, parallel)
+    removed = [read_snapshot(serial, n)["removed_count"] for n in snapshot_names(serial)]
+    assert removed[-1] > 10
+    assert removed == [read_snapshot(parallel, n)["removed_count"]
+                       for n in snapshot_names(parallel)]
