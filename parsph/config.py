@@ -224,7 +224,9 @@ class GuardConfig:
     outflow_per_step: float = number(
         0.01, "stop when more than this fraction of the initial fluid particles leaves the "
         "domain in one step", gt=0.0, le=1.0)
-    wall_crossing: bool = flag(True, "stop when a fluid particle is behind a wall line")
+    wall_crossing: bool = flag(True, "stop when a fluid particle is through a wall: behind "
+                               "its line (Lennard-Jones), or beyond its first layer of "
+                               "particles (dummy walls)")
 
 
 @dataclass(frozen=True)

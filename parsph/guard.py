@@ -7,8 +7,9 @@ Checks (``guard:`` in the case file):
 - a fluid particle faster than ``guard.max_speed`` (default c0: a weakly
   compressible model is meaningless at Mach 1);
 - a density outside ``rho0 (1 +- guard.density_band)``;
-- a fluid particle behind a wall line (within the wall's length, the wall
-  where its motion has it at that time);
+- a fluid particle through a wall: behind its line (Lennard-Jones walls) or
+  beyond its first layer of dummy particles (dummy walls), within the wall's
+  length, the wall where its motion has it at that time;
 - more than ``guard.outflow_per_step`` of the fluid leaving the domain in one
   step (a flow resolved at a stable step moves each particle a fraction of h
   per step, so only a thin sheet can leave at once; a burst is a blow-up);
@@ -72,6 +73,10 @@ class Guard:
         self.dt_floor = 0.01 * initial_dt if g.dt_floor == cfg.AUTO else float(g.dt_floor)
         self.outflow_fraction = g.outflow_per_step
         self.check_walls = g.wall_crossing and bool(case.walls)
+        # how far behind a wall line a particle is through the wall: Lennard-Jones
+        # particles sit on the line; the first layer of dummy particles sits half
+        # a spacing behind it, and fluid may touch the line itself
+        self.crossing_depth = 0.5 * par.wall_spacing if par.boundary == "dummy" else 0.0
         centre = water_centre(case)
         self.starts = np.array([w.start for w in case.walls], dtype=float).reshape(-1, 2)
         self.ends = np.array([w.end for w in case.walls], dtype=float).reshape(-1, 2)
@@ -112,10 +117,13 @@ class Guard:
             starts, ends = self.wall_lines(t)
             d, i, w = kernels.wall_clearance(n, fluid.pos, starts, ends, self.normals)
             self.closest_approach = min(self.closest_approach, d)
-            if d < 0.0:
+            if d < -self.crossing_depth:
+                where = ("behind the wall line" if self.crossing_depth == 0.0 else
+                         f"beyond the first layer of dummy particles, "
+                         f"{self.crossing_depth:.3g} m behind the line")
                 return Finding(WALL_CROSSING, (
                     f"fluid particle {fluid.ids[i]} at {_at(fluid.pos[i])} is {-d:.3g} m behind "
-                    f"wall {self.wall_names[w]!r} (guard.wall_crossing)"))
+                    f"wall {self.wall_names[w]!r}: {where} (guard.wall_crossing)"))
         return None
 
     def _describe(self, code, fluid, i, value) -> str:

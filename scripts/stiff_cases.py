@@ -70,6 +70,10 @@ CATALOGUE = [
     StiffCase("plate_2.5", "wave-maker plate at 2.5 m/s instead of 0.8 m/s", "wave_maker",
               ("motions.plate.velocity=[2.5,0]", "time.end=0.5"),
               quick=("particles.dx=0.01", "time.end=0.3"), fixed_walls=False),
+    StiffCase("plate_2.5_c40", "the same with c0 four times higher (sound-speed factor 40)",
+              "wave_maker", ("motions.plate.velocity=[2.5,0]", "time.end=0.5",
+                             "physics.sound_speed_factor=40"),
+              quick=("particles.dx=0.01", "time.end=0.3"), fixed_walls=False),
     StiffCase("slosh_10s", "sloshing tank at 2 Hz for 10 s (dx = 1 cm)", "sloshing",
               ("particles.dx=0.01", "time.end=10", "output.interval=0.05"),
               quick=("particles.dx=0.02", "time.end=2"), fixed_walls=False),
@@ -196,7 +200,9 @@ def table(outcomes: list) -> list:
             "closest to a wall, m | energy, J | checks |",
             "|---|---|---|---|---|---|---|---|---|"]
     for o in outcomes:
-        what = o.status + (f": {o.message}" if o.message else "")
+        # the run files are temporary: their names are left out of the table
+        message = re.sub(r" is snapshot \d+ of \S+, marked last_good", "", o.message)
+        what = o.status + (f": {message}" if message else "")
         dt = (f"{o.dt_min:.3g} - {o.dt_max:.3g}" if math.isfinite(o.dt_min) else "")
         energy = (f"{o.energy[0]:.4g} -> {o.energy[1]:.4g}" if math.isfinite(o.energy[0])
                   else "")
@@ -204,6 +210,39 @@ def table(outcomes: list) -> list:
             f"| {o.case.name}: {o.case.what} | {what} | {dt} | {o.steps or ''} | {o.wall:.1f} | "
             f"{_g(o.deviation)} | {_g(o.approach)} | {energy} | {', '.join(o.checks)} |")
     return rows
+
+
+CSV_HEADER = ["case", "status", "message", "dt_min", "dt_max", "steps", "wall_seconds",
+              "largest_density_deviation", "closest_wall_approach", "largest_speed",
+              "energy_initial", "energy_final", "checks"]
+
+
+def record(outcomes: list, stem: Path) -> None:
+    """Write STEM.md and STEM.csv; rows of cases not run now are kept, rows of
+    cases run now replace theirs, in the catalogue's order."""
+    stem.parent.mkdir(exist_ok=True)
+    order = [c.name for c in CATALOGUE]
+    md_rows, csv_rows = {}, {}
+    if stem.with_suffix(".md").exists() and stem.with_suffix(".csv").exists():
+        for line in stem.with_suffix(".md").read_text().splitlines()[2:]:
+            md_rows[line[2:].split(":", 1)[0]] = line
+        with open(stem.with_suffix(".csv"), newline="") as f:
+            for row in list(csv.reader(f))[1:]:
+                csv_rows[row[0]] = row
+    for o in outcomes:
+        md_rows[o.case.name] = table([o])[-1]
+        csv_rows[o.case.name] = [o.case.name, o.status, o.message, o.dt_min, o.dt_max, o.steps,
+                                 o.wall, o.deviation, o.approach, o.speed, *o.energy,
+                                 "; ".join(o.checks)]
+    names = sorted(md_rows, key=lambda n: order.index(n) if n in order else len(order))
+    stem.with_suffix(".md").write_text(
+        "\n".join(table([])[:2] + [md_rows[n] for n in names]) + "\n")
+    with open(stem.with_suffix(".csv"), "w", newline="") as f:
+        w = csv.writer(f)
+        w.writerow(CSV_HEADER)
+        for n in names:
+            if n in csv_rows:
+                w.writerow(csv_rows[n])
 
 
 def _g(v: float) -> str:
@@ -236,18 +275,7 @@ def main():
     lines = table(outcomes)
     print("\n".join(lines))
     if args.record:
-        RESULTS.mkdir(exist_ok=True)
-        stem = RESULTS / ("stiff_cases_quick" if args.quick else "stiff_cases")
-        stem.with_suffix(".md").write_text("\n".join(lines) + "\n")
-        with open(stem.with_suffix(".csv"), "w", newline="") as f:
-            w = csv.writer(f)
-            w.writerow(["case", "status", "message", "dt_min", "dt_max", "steps", "wall_seconds",
-                        "largest_density_deviation", "closest_wall_approach", "largest_speed",
-                        "energy_initial", "energy_final", "checks"])
-            for o in outcomes:
-                w.writerow([o.case.name, o.status, o.message, o.dt_min, o.dt_max, o.steps,
-                            o.wall, o.deviation, o.approach, o.speed, *o.energy,
-                            "; ".join(o.checks)])
+        record(outcomes, RESULTS / ("stiff_cases_quick" if args.quick else "stiff_cases"))
     if not args.keep:
         shutil.rmtree(workdir, ignore_errors=True)
     sys.exit(0 if all(o.ok for o in outcomes) else 1)

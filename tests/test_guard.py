@@ -177,3 +177,14 @@ def test_fixed_step_reports_how_close_the_flow_took_it_to_the_limit(tmp_path):
     assert "the fixed time step reached" in r.stdout
     r, out = run_guarded(tmp_path)
     assert math.isnan(read_attrs(out, "summary")["fixed_dt_ratio"])
+
+
+def test_dummy_walls_allow_touching_the_line(tmp_path):
+    # fluid may reach the line of a dummy wall (its particles start half a spacing
+    # behind it): only beyond the first layer is it through the wall. (Later, at
+    # t = 0.39 s, this coarse run does push a particle through the left wall, and
+    # the guard stops it.)
+    r, out = run_guarded(tmp_path, "boundary.method=dummy", "time.end=0.37")
+    assert r.returncode == 0, r.stderr
+    s = read_attrs(out, "summary")
+    assert -0.5 * 0.02 < s["closest_wall_approach"] < 0.0

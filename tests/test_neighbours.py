@@ -95,3 +95,21 @@ def test_rebuild_due_at_half_the_skin():
     assert not dom.rebuild_due(ps, 1e-4)
     dom.layout_changed = True                 # particles removed: rebuild
     assert dom.rebuild_due(ps, 1e-4)
+
+
+@pytest.mark.parametrize("offset", [(-5.0, 0.0), (5.0, 0.0), (0.0, 5.0), (0.0, -5.0),
+                                    (5.0, 5.0), (-5.0, -5.0), (0.35, 0.0)])
+def test_queries_outside_the_source_grid(offset):
+    # wall particles far from the water (a long floor) query the fluid's grid
+    # from outside it: they must find exactly what brute force finds, nothing
+    # read from past the grid
+    rng = np.random.default_rng(3)
+    source = rng.uniform(0.0, 0.3, size=(400, 2))
+    query = rng.uniform(0.0, 0.3, size=(200, 2)) + np.array(offset)
+    query[:20] = np.linspace([-6.0, -6.0], [6.0, 6.0], 20)
+    radius = 0.026
+    vl = VerletList(radius, 0.0, False, (-10.0, -10.0), radius)
+    vl.build(particle_set(query, first_id=1000), particle_set(source))
+    expected = {(int(i), int(j)) for i, j in neighbours_bruteforce(query, len(query), source,
+                                                                  len(source), radius)}
+    assert listed_pairs(vl, len(query)) == expected

@@ -33,6 +33,10 @@ def build_lists(pos_q, n_q, ids_q, pos_s, ids_s, cell_start, cell_items,
         k = 0
         xlo, xhi = cell_range(xi, ox, inv_cell, kx0, nx)
         ylo, yhi = cell_range(yi, oy, inv_cell, ky0, ny)
+        if xlo >= xhi:
+            # the query is left or right of the grid: its row span below would
+            # index outside this row (or outside the array)
+            ylo = yhi
         for cy in range(ylo, yhi):
             for a in range(cell_start[cy * nx + xlo], cell_start[cy * nx + xhi]):
                 j = cell_items[a]
