@@ -179,12 +179,38 @@ def test_fixed_step_reports_how_close_the_flow_took_it_to_the_limit(tmp_path):
     assert math.isnan(read_attrs(out, "summary")["fixed_dt_ratio"])
 
 
-def test_dummy_walls_allow_touching_the_line(tmp_path):
-    # fluid may reach the line of a dummy wall (its particles start half a spacing
-    # behind it): only beyond the first layer is it through the wall. (Later, at
-    # t = 0.39 s, this coarse run does push a particle through the left wall, and
-    # the guard stops it.)
-    r, out = run_guarded(tmp_path, "boundary.method=dummy", "time.end=0.37")
+def _guard_for(boundary):
+    from parsph.config import load_case
+    from parsph.guard import Guard
+    from parsph.scene import resolve_parameters
+    case = load_case(DAM, ["particles.dx=0.02", f"boundary.method={boundary}"])
+    par = resolve_parameters(case)
+    return Guard(case, par, 1e-4, []), par
+
+
+@pytest.mark.parametrize("boundary,depth,crossed", [
+    ("lennard_jones", 0.001, True), ("lennard_jones", -0.001, False),
+    ("dummy", 0.004, False), ("dummy", 0.011, True)])
+def test_wall_crossing_depth(boundary, depth, crossed):
+    # Lennard-Jones particles sit on the wall line; the first dummy layer sits
+    # half a spacing (0.01 m here) behind it, and fluid may touch the line
+    from parsph.particles import ParticleSet
+    guard, par = _guard_for(boundary)
+    pos = np.array([[0.5, 0.1], [0.8, -depth]])
+    fluid = ParticleSet(pos, np.zeros_like(pos), np.full(2, 1000.0), np.ones(2),
+                        np.array([7, 8]), np.zeros(2, dtype=np.int8))
+    found = guard.inspect(fluid, 0.0)
+    assert (found is not None) == crossed
+    if crossed:
+        assert "fluid particle 8" in found.text and "behind wall 'floor'" in found.text
+    assert guard.closest_approach == pytest.approx(-depth)
+
+
+def test_dummy_walls_hold_the_dam_break_front(tmp_path):
+    # with negative wall pressures clipped the thin front is not pulled into the
+    # floor (unclipped, this run was stopped at t = 0.39 s, a particle 1 cm deep)
+    r, out = run_guarded(tmp_path, "boundary.method=dummy", "time.end=0.6")
     assert r.returncode == 0, r.stderr
     s = read_attrs(out, "summary")
-    assert -0.5 * 0.02 < s["closest_wall_approach"] < 0.0
+    assert s["closest_wall_approach"] > -0.5 * 0.02
+    assert s["largest_density_deviation"] < 0.05

@@ -7,8 +7,12 @@ particle w gets its pressure from the fluid around it (Adami et al., eq. 27):
 
     P_w = [ sum_f P_f W_wf + (g - a_w) . sum_f rho_f (r_w - r_f) W_wf ] / sum_f W_wf
 
-and its density from the inverse Tait law (P_w is not clipped at zero: the
-linear continuation of the hydrostatic field keeps water still next to a wall).
+and its density from the inverse Tait law. A negative P_w is set to zero: a
+wall cannot pull water. Unclipped, the thin, fast front of a dam break (whose
+pressure dips below zero) was pulled into the floor, beyond the first layer of
+wall particles, at dx = 5 mm and 2 cm; clipped, the front stays above the wall
+line, and still water (whose wall pressures are positive below the surface) is
+unchanged to the digits the still-water check prints.
 
 Above the water line a wall borders air, not water: a wall particle none of
 whose fluid neighbours is at least as high as itself (less half a spacing,
@@ -73,6 +77,7 @@ def wall_pressure(n_walls, wall_pos, wall_acc, wall_faces_down, state, pressure,
         p = 0.0
         if sum_w > 0.0:
             p = (sum_p + (gx - wall_acc[w, 0]) * sum_rx + (gy - wall_acc[w, 1]) * sum_ry) / sum_w
+        p = max(p, 0.0)
         r = rho0 * power(1.0 + p / b, inv_gamma)
         wall_p[w] = p
         wall_rho[w] = r
