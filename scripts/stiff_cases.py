@@ -74,6 +74,11 @@ CATALOGUE = [
               "wave_maker", ("motions.plate.velocity=[2.5,0]", "time.end=0.5",
                              "physics.sound_speed_factor=40"),
               quick=("particles.dx=0.01", "time.end=0.3"), fixed_walls=False),
+    StiffCase("plate_2.5_c40_D", "the same with also D = v^2 = 6.25 m^2/s^2 (the paper's "
+              "rule, v the plate speed)", "wave_maker",
+              ("motions.plate.velocity=[2.5,0]", "time.end=0.5",
+               "physics.sound_speed_factor=40", "boundary.strength=6.25"),
+              quick=("particles.dx=0.01", "time.end=0.3"), fixed_walls=False),
     StiffCase("slosh_10s", "sloshing tank at 2 Hz for 10 s (dx = 1 cm)", "sloshing",
               ("particles.dx=0.01", "time.end=10", "output.interval=0.05"),
               quick=("particles.dx=0.02", "time.end=2"), fixed_walls=False),
@@ -202,7 +207,7 @@ def table(outcomes: list) -> list:
     for o in outcomes:
         # the run files are temporary: their names are left out of the table
         message = re.sub(r" is snapshot \d+ of \S+, marked last_good", "", o.message)
-        what = o.status + (f": {message}" if message else "")
+        what = (o.status + (f": {message}" if message else "")).replace("|", "\\|")
         dt = (f"{o.dt_min:.3g} - {o.dt_max:.3g}" if math.isfinite(o.dt_min) else "")
         energy = (f"{o.energy[0]:.4g} -> {o.energy[1]:.4g}" if math.isfinite(o.energy[0])
                   else "")
