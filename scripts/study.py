@@ -243,15 +243,24 @@ def has_summary(path):
         return False
 
 
-def last_message(stderr):
+def last_message(stderr, status=None):
     """The line that says why a run stopped: the last 'parsph:' line, else the
-    last line that is not an Open MPI separator."""
+    signal that killed it (from the exit status or a crash report), else the
+    last line that is not a separator."""
     lines = [ln.strip() for ln in stderr.splitlines() if ln.strip()]
     named = [ln for ln in lines if ln.startswith("parsph")]
     if named:
         return named[-1]
+    if status is not None and status < 0:
+        try:
+            return f"killed by {signal.Signals(-status).name}"
+        except ValueError:
+            return f"killed by signal {-status}"
+    crash = [ln for ln in lines if "Signal:" in ln or "signal" in ln.lower().split(":")[0]]
+    if crash:
+        return crash[-1]
     plain = [ln for ln in lines if set(ln) - set("-=* ")]
-    return plain[-1] if plain else "no message"
+    return plain[-1] if plain else f"exit status {status}"
 
 
 def run_parsph(case, overrides, out, ranks, timeout):
@@ -320,7 +329,7 @@ def study(scene_name, dxs, variants, sets=(), ranks=1, out_dir=None, reuse=False
                 if status is None:
                     row["outcome"] = f"stopped: timeout after {timeout:g} s"
                 elif status != 0:
-                    row["outcome"] = f"stopped: {last_message(stderr)}"
+                    row["outcome"] = f"stopped: {last_message(stderr, status)}"
                 (out_dir / f"{stem}.json").write_text(json.dumps(
                     {"overrides": overrides, "ranks": ranks, "status": status,
                      "outcome": row.get("outcome", "ok")}, indent=1) + "\n")

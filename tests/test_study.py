@@ -11,7 +11,7 @@ from conftest import ROOT
 
 sys.path.insert(0, str(ROOT / "scripts"))
 
-from study import fit_slope, parse_variants, split_top_level  # noqa: E402
+from study import fit_slope, last_message, parse_variants, split_top_level  # noqa: E402
 
 STUDY = ROOT / "scripts" / "study.py"
 
@@ -104,3 +104,14 @@ def test_variants():
         parse_variants(["nosuch"])
     with pytest.raises(ValueError):
         parse_variants(["x=novalue"])
+
+
+def test_last_message_says_why_a_run_stopped():
+    guard = "parsph: stopped by the guard at step 84 from t = 0.005 s: ..."
+    assert last_message(f"note: something\n{guard}\n\n", 3) == guard
+    crash = ("[vm:1] *** Process received signal ***\n[vm:1] Signal: Segmentation fault (11)\n"
+             "[vm:1] [ 0] /lib/libc.so.6\n[vm:1] *** End of error message ***\n")
+    assert last_message(crash, -11) == "killed by SIGSEGV"
+    assert last_message(crash, 139) == "[vm:1] Signal: Segmentation fault (11)"
+    assert last_message("----\nprimary job terminated\n-----\n", 1) == "primary job terminated"
+    assert last_message("", 1) == "exit status 1"
