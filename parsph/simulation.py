@@ -33,6 +33,7 @@ def world():
 class Summary:
     steps: int = 0
     wall_seconds: float = 0.0
+    cpu_seconds: float = 0.0
     first_step_seconds: float = 0.0
     particles: int = 0
     fluid_particles: int = 0
@@ -80,7 +81,8 @@ class Summary:
                 f"of the water)") if self.mass_initial > 0 else "no water"
         de = self.energy_final - self.energy_initial
         return [
-            f"steps {self.steps}, wall time {self.wall_seconds:.2f} s "
+            f"steps {self.steps}, wall time {self.wall_seconds:.2f} s, CPU time of rank 0 "
+            f"{self.cpu_seconds:.2f} s "
             f"(first step, with kernel compilation or loading: {self.first_step_seconds:.2f} s)",
             f"{self.fluid_particles} fluid + {self.particles - self.fluid_particles} wall particles, "
             f"{self.particle_steps_per_second / 1e6:.3f} million fluid particle-steps/s, "
@@ -315,6 +317,7 @@ class Simulation:
         next_out = 1
         t_end = case.time.end
         self.started = time.perf_counter()
+        self.cpu_started = time.process_time()
         self.fixed_ratio = 0.0
         dt = self.fixed_dt or self.initial_limit
         while self.t < t_end * (1.0 - 1e-12):
@@ -370,6 +373,8 @@ class Simulation:
         and the file."""
         s = self.summary
         s.wall_seconds = time.perf_counter() - self.started
+        # on a shared machine the CPU time is the steadier measure of cost
+        s.cpu_seconds = time.process_time() - self.cpu_started
         s.steps = self.step
         end_budget = self.budget()
         s.mass_final = end_budget["fluid_mass"]
