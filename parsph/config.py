@@ -168,8 +168,9 @@ class MotionConfig:
     duration: float = number(1e30, "constant: how long it lasts, s", gt=0.0)
     amplitude: tuple = point((0.0, 0.0), "sine: velocity amplitude [A_u, A_v], m/s")
     frequency: float = number(1.0, "sine: frequency f, Hz", gt=0.0)
-    ramp: float = number(0.0, "sine: the amplitude grows linearly over this time, s; 0 = off",
-                         ge=0.0)
+    ramp: float = number(0.0, "sine: the amplitude grows linearly over this time; constant: "
+                         "the velocity does (a smooth start instead of an impulsive one), "
+                         "s; 0 = off", ge=0.0)
 
 
 @dataclass(frozen=True)
@@ -437,6 +438,10 @@ def _resolve_walls(case: CaseConfig) -> CaseConfig:
             raise CaseError(f"walls[{k}].motion = {w.motion!r}: no such entry in motions "
                             f"({allowed})")
         walls.append(w)
+    for name, m in case.motions.items():
+        if m.kind == "constant" and m.ramp > m.duration:
+            raise CaseError(f"motions.{name}.ramp = {m.ramp:g}: longer than motions.{name}."
+                            f"duration = {m.duration:g}; the ramp is part of the motion")
     return dataclasses.replace(case, walls=walls)
 
 

@@ -15,24 +15,35 @@ import numpy as np
 
 class ConstantMotion:
     """Velocity ``u`` from ``start`` for ``duration`` seconds, at rest before and after
-    (the wave maker's plate). The start and stop are impulsive: a = 0 in between."""
+    (the wave maker's plate). The start is impulsive (the seed paper's plate) or,
+    with ``ramp`` > 0, the velocity grows linearly from 0 to ``u`` over the first
+    ``ramp`` seconds; the stop is impulsive."""
 
-    def __init__(self, velocity, start: float, duration: float):
+    def __init__(self, velocity, start: float, duration: float, ramp: float = 0.0):
         self.u = np.asarray(velocity, dtype=float)
         self.start = start
         self.duration = duration
+        self.ramp = ramp
 
     def _moving_time(self, t: float) -> float:
         return min(max(t - self.start, 0.0), self.duration)
 
     def displacement(self, t: float) -> np.ndarray:
-        return self.u * self._moving_time(t)
+        s, tr = self._moving_time(t), self.ramp
+        if s <= tr:   # int_0^s (q / tr) dq
+            return self.u * (0.5 * s * s / tr if tr > 0.0 else 0.0)
+        return self.u * (s - 0.5 * tr)
 
     def velocity(self, t: float) -> np.ndarray:
-        moving = self.start <= t < self.start + self.duration
-        return self.u.copy() if moving else np.zeros(2)
+        if not self.start <= t < self.start + self.duration:
+            return np.zeros(2)
+        s = t - self.start
+        return self.u * (s / self.ramp) if s < self.ramp else self.u.copy()
 
     def acceleration(self, t: float) -> np.ndarray:
+        s = t - self.start
+        if 0.0 <= s < self.ramp and s < self.duration:
+            return self.u / self.ramp
         return np.zeros(2)
 
 
@@ -73,5 +84,5 @@ class SineMotion:
 def make_motion(cfg):
     """A motion object from its validated case section."""
     if cfg.kind == "constant":
-        return ConstantMotion(cfg.velocity, cfg.start, cfg.duration)
+        return ConstantMotion(cfg.velocity, cfg.start, cfg.duration, cfg.ramp)
     return SineMotion(cfg.amplitude, cfg.frequency, cfg.ramp)
