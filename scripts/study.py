@@ -49,6 +49,7 @@ import shutil
 import signal
 import subprocess
 import sys
+import textwrap
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -314,11 +315,12 @@ def study(scene_name, dxs, variants, sets=(), ranks=1, out_dir=None, reuse=False
             record = read_record(out_dir / f"{stem}.json")
             same = record is None or (record.get("overrides") == overrides
                                       and record.get("ranks") == ranks)
-            if reuse and same and has_summary(path):
-                log(f"{stem}: reusing {path}")
-            elif reuse and same and record and record.get("status") != 0:
+            # a run the guard stopped also has a /summary: its record decides first
+            if reuse and same and record and record.get("status") != 0:
                 log(f"{stem}: reusing the recorded outcome of the same run")
                 row["outcome"] = record["outcome"]
+            elif reuse and same and has_summary(path):
+                log(f"{stem}: reusing {path}")
             else:
                 path.unlink(missing_ok=True)
                 log(f"{stem}: running" + (f" on {ranks} ranks" if ranks > 1 else "") + " ...")
@@ -457,8 +459,9 @@ def plot(rows, path, scene_name):
         ax.grid(alpha=0.3, which="both")
         ax.legend(fontsize=7, title="p: slope of log error vs log dx", title_fontsize=7)
     ranks = {r["ranks"] for r in rows}
-    fig.suptitle(f"{scene.title}; points labelled with dx (m); ranks {'/'.join(map(str, sorted(ranks)))}",
-                 fontsize=10)
+    title = f"{scene.title}; points labelled with dx (m); ranks {'/'.join(map(str, sorted(ranks)))}"
+    # one line per ~11 characters per inch of figure, so a one-panel title is not clipped
+    fig.suptitle(textwrap.fill(title, width=int(11 * 6.2 * len(errors))), fontsize=10)
     fig.tight_layout()
     fig.savefig(path, dpi=120)
     plt.close(fig)
