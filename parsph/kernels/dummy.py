@@ -12,7 +12,12 @@ wall cannot pull water. Unclipped, the thin, fast front of a dam break (whose
 pressure dips below zero) was pulled into the floor, beyond the first layer of
 wall particles, at dx = 5 mm and 2 cm; clipped, the front stays above the wall
 line, and still water (whose wall pressures are positive below the surface) is
-unchanged to the digits the still-water check prints.
+unchanged to the digits the still-water check prints. For the same reason the
+fluid particle's own pressure enters the wall terms of the momentum sum only
+when positive: the water jet that an impulsively started plate throws up its
+face is below zero pressure, and it was drawn into the plate (through the
+first layer within 20 ms at every resolution); sloshing walls at dx = 2 cm
+did the same.
 
 Above the water line a wall borders air, not water: a wall particle none of
 whose fluid neighbours is at least as high as itself (less half a spacing,
@@ -103,7 +108,9 @@ def wall_rates(n_owned, state, wall_pos, wall_vel,
         uxi = state[i, VX]
         uyi = state[i, VY]
         rhoi = state[i, RHO]
-        pi_term = state[i, P_RHO2]
+        # no tension across a wall: a fluid particle below zero pressure would
+        # otherwise be drawn into the wall by its own P / rho^2
+        pi_term = max(state[i, P_RHO2], 0.0)
         ci = state[i, SOUND]
         sum_rho = 0.0
         ax = 0.0
