@@ -29,6 +29,7 @@ import numpy as np
 
 from . import config as cfg
 from .kernels import guard as kernels
+from .kernels import stepping
 from .scene import _inward_normal, water_centre
 
 QUANTITY = {
@@ -159,8 +160,8 @@ class Guard:
         n = fluid.n_owned
         if n == 0:
             return None
-        i, local = kernels.limiting_particle(n, par.h, rates.acc, rates.state, rates.mu_max,
-                                             cfl, force_factor)
+        local, i = stepping.stable_dt(n, par.h, rates.acc, rates.state, rates.mu_max, cfl,
+                                      force_factor)
         if i < 0 or local > dt:
             return None
         acc = float(np.hypot(*rates.acc[i]))

@@ -195,7 +195,7 @@ def stable_dt(par: Parameters, r: Rates, n_owned: int, cfl: float, force_factor:
     """
     if n_owned == 0:
         return math.inf
-    return stepping.stable_dt(n_owned, par.h, r.acc, r.state, r.mu_max, cfl, force_factor)
+    return stepping.stable_dt(n_owned, par.h, r.acc, r.state, r.mu_max, cfl, force_factor)[0]
 
 
 def initial_dt_limit(par: Parameters, max_density: float, cfl: float, force_factor: float) -> float:

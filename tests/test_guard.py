@@ -57,16 +57,18 @@ def test_wall_clearance_signed_and_within_length():
     assert (d, i, w) == (math.inf, -1, -1)
 
 
-def test_limiting_particle_matches_the_stable_step():
+def test_stable_step_names_the_particle_that_sets_it():
     rng = np.random.default_rng(1)
     n = 50
     acc = rng.normal(size=(n, 2)) * 50
     state = np.zeros((n, 8))
     state[:, 7] = 20 + rng.random(n)
     mu = rng.random(n)
-    i, dt = kernels.limiting_particle(n, 0.01, acc, state, mu, 0.25, 0.25)
-    assert dt == stepping.stable_dt(n, 0.01, acc, state, mu, 0.25, 0.25)
-    assert 0 <= i < n
+    dt, i = stepping.stable_dt(n, 0.01, acc, state, mu, 0.25, 0.25)
+    per_particle = np.minimum(0.25 * 0.01 / (state[:, 7] + mu),
+                              0.25 * np.sqrt(0.01 / np.hypot(acc[:, 0], acc[:, 1])))
+    assert i == int(np.argmin(per_particle))
+    assert dt == pytest.approx(per_particle.min(), rel=1e-15)
 
 
 # ------------------------------------------------------------------ runs

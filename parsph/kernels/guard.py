@@ -98,20 +98,3 @@ def fastest_leaving(n_owned, pos, vel, x0, x1, y0, y1):
             best = s
             best_i = i
     return best_i
-
-
-@jit
-def limiting_particle(n_owned, h, acc, state, mu_max, cfl, force_factor):
-    """Index of the owned particle that sets the stable step (see
-    :func:`parsph.kernels.stepping.stable_dt`), and that step."""
-    dt = math.inf
-    which = -1
-    for i in range(n_owned):
-        dt_i = cfl * h / (state[i, 7] + mu_max[i])
-        a2 = acc[i, 0] * acc[i, 0] + acc[i, 1] * acc[i, 1]
-        if a2 > 0.0:
-            dt_i = min(dt_i, force_factor * math.sqrt(h / math.sqrt(a2)))
-        if dt_i < dt:
-            dt = dt_i
-            which = i
-    return which, dt

@@ -45,15 +45,19 @@ def correct(n_owned, dt, pos0, vel0, rho0, acc, drho_dt, pos, vel, rho):
 @jit
 def stable_dt(n_owned, h, acc, state, mu_max, cfl, force_factor):
     """min over owned i of cfl h / (c_i + mu_max_i) and force_factor sqrt(h / |a_i|);
-    c_i is the last column of the packed ``state``."""
+    c_i is the last column of the packed ``state``. Returns ``(dt, i)``, i the
+    first particle that sets it (-1 when there is none)."""
     dt = math.inf
+    which = -1
     for i in range(n_owned):
         dt_cv = cfl * h / (state[i, 7] + mu_max[i])
         if dt_cv < dt:
             dt = dt_cv
+            which = i
         a2 = acc[i, 0] * acc[i, 0] + acc[i, 1] * acc[i, 1]
         if a2 > 0.0:
             dt_f = force_factor * math.sqrt(h / math.sqrt(a2))
             if dt_f < dt:
                 dt = dt_f
-    return dt
+                which = i
+    return dt, which
