@@ -17,10 +17,8 @@ from __future__ import annotations
 import argparse
 import csv
 import math
-import os
 import re
 import shutil
-import signal
 import subprocess
 import sys
 import tempfile
@@ -29,6 +27,8 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
+
+from study import run_parsph
 
 ROOT = Path(__file__).resolve().parent.parent
 CASES = ROOT / "cases"
@@ -128,24 +128,6 @@ def stable_limit(scene: str, sets: list) -> float:
     return float(m.group(1))
 
 
-def launch(case: StiffCase, sets: list, out: Path, timeout: float):
-    env = dict(os.environ, NUMBA_NUM_THREADS="1", OMPI_ALLOW_RUN_AS_ROOT="1",
-               OMPI_ALLOW_RUN_AS_ROOT_CONFIRM="1", OMPI_MCA_rmaps_base_oversubscribe="1")
-    cmd = [sys.executable, "-m", "parsph", str(CASES / f"{case.scene}.yaml"), "--output",
-           str(out), *[a for s in sets for a in ("--set", s)]]
-    if case.ranks > 1:
-        cmd = ["mpirun", "-n", str(case.ranks), "--oversubscribe", "-x", "NUMBA_NUM_THREADS"] + cmd
-    proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
-                            env=env, start_new_session=True)
-    try:
-        stdout, stderr = proc.communicate(timeout=timeout)
-    except subprocess.TimeoutExpired:
-        os.killpg(proc.pid, signal.SIGKILL)
-        proc.communicate()
-        return None, "", f"no answer within {timeout:.0f} s (killed)"
-    return proc.returncode, stdout, stderr
-
-
 def run_case(case: StiffCase, quick: bool, workdir: Path, band: float = 0.3,
              timeout: float = 3600.0) -> Outcome:
     from parsph.io import read_attrs, read_snapshot, snapshot_names
@@ -156,7 +138,10 @@ def run_case(case: StiffCase, quick: bool, workdir: Path, band: float = 0.3,
         sets.append(f"time.dt={case.dt_factor * stable_limit(case.scene, sets):.6g}")
     out = workdir / f"{case.name}{'_quick' if quick else ''}.h5"
     started = time.perf_counter()
-    rc, stdout, stderr = launch(case, sets, out, timeout)
+    rc, stdout, stderr = run_parsph(CASES / f"{case.scene}.yaml", sets, out, case.ranks,
+                                    timeout)
+    if rc is None:
+        stderr += f"\nno answer within {timeout:.0f} s (killed)"
     o.wall = time.perf_counter() - started
     o.returncode = rc if rc is not None else -1
     last = stderr.strip().splitlines()[-1] if stderr.strip() else ""
