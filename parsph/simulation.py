@@ -195,11 +195,7 @@ class Simulation:
         self.rates.rebuild_lists(self.fluid)
 
     def _sum(self, values) -> np.ndarray:
-        """Sum over ranks, buffer-based (no pickling)."""
-        from mpi4py import MPI
-        buf = np.array(values, dtype=np.float64)
-        self.comm.Allreduce(MPI.IN_PLACE, buf, op=MPI.SUM)
-        return buf
+        return _allreduce(self.comm, values, "SUM")
 
     # ------------------------------------------------------------------ budgets
     def budget(self) -> dict:
@@ -328,17 +324,15 @@ class Simulation:
             if rebuilt:
                 self._rebuild()
             self.stepper.start_step(self.fluid, halo_fresh=rebuilt)
+            local = stable_dt(self.par, self.rates, self.fluid.n_owned, case.time.cfl,
+                              case.time.force_factor)   # inf when this rank owns no fluid
             dt = self.fixed_dt
-            if dt is not None and self.fluid.n_owned:
+            if dt is not None:
                 # a fixed step is not adapted: watch how close the flow takes it
                 # to the limit (the largest ratio over ranks is taken at the end)
-                local = stable_dt(self.par, self.rates, self.fluid.n_owned, case.time.cfl,
-                                  case.time.force_factor)
                 self.fixed_ratio = max(self.fixed_ratio, dt / local)
-            if dt is None:
-                dt = stable_dt(self.par, self.rates, self.fluid.n_owned, case.time.cfl,
-                               case.time.force_factor)
-                dt = _global_min(self.comm, dt)
+            else:
+                dt = float(_allreduce(self.comm, [local], "MIN")[0])
                 if not math.isfinite(dt):  # no fluid left anywhere
                     dt = min(next_out * interval, t_end) - self.t
             t_target = min(next_out * interval, t_end)
@@ -389,27 +383,20 @@ class Simulation:
         s.imbalance_mean = float(np.mean(d.imbalance_history))
         s.imbalance_max = float(np.max(d.imbalance_history))
         if self.fixed_dt is not None:
-            s.fixed_dt_ratio = float(_global_max(self.comm, [self.fixed_ratio])[0])
+            s.fixed_dt_ratio = float(_allreduce(self.comm, [self.fixed_ratio], "MAX")[0])
         g = self.guard
         if g.enabled:
-            dev, speed, approach = _global_max(
-                self.comm, [g.largest_deviation, g.largest_speed, -g.closest_approach])
+            dev, speed, approach = _allreduce(
+                self.comm, [g.largest_deviation, g.largest_speed, -g.closest_approach], "MAX")
             s.largest_density_deviation, s.largest_speed = dev, speed
             s.closest_wall_approach = -approach if g.check_walls else math.nan
         self.writer.write_summary(s.as_attrs())
         return s
 
 
-def _global_min(comm, value: float) -> float:
-    """Exact minimum over ranks (buffer-based, no pickling)."""
-    from mpi4py import MPI
-    buf = np.array([value])
-    comm.Allreduce(MPI.IN_PLACE, buf, op=MPI.MIN)
-    return float(buf[0])
-
-
-def _global_max(comm, values) -> np.ndarray:
+def _allreduce(comm, values, op: str) -> np.ndarray:
+    """Exact SUM, MIN or MAX of ``values`` over ranks (buffer-based, no pickling)."""
     from mpi4py import MPI
     buf = np.array(values, dtype=np.float64)
-    comm.Allreduce(MPI.IN_PLACE, buf, op=MPI.MAX)
+    comm.Allreduce(MPI.IN_PLACE, buf, op=getattr(MPI, op))
     return buf
