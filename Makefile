@@ -1,18 +1,16 @@
 # parsph: `make run` and `make test` set up what is missing, then run.
 VENV := .venv
 PY := $(VENV)/bin/python
-export OMPI_ALLOW_RUN_AS_ROOT := 1
-export OMPI_ALLOW_RUN_AS_ROOT_CONFIRM := 1
-export OMPI_MCA_rmaps_base_oversubscribe := 1
 
 .PHONY: setup run test test-fast bench clean
 
 setup:
 	@bash scripts/setup.sh
 
-# the main job: the sloshing tank on 2 ranks, one numba thread each
+# the main job: the sloshing tank on 2 ranks, one numba thread each (parsph.launch
+# sets what mpirun needs)
 run: setup
-	mpirun -n 2 --oversubscribe -x NUMBA_NUM_THREADS=1 $(VENV)/bin/parsph cases/sloshing.yaml --output sloshing.h5
+	$(PY) -m parsph.launch -n 2 cases/sloshing.yaml --output sloshing.h5
 
 test: setup
 	$(PY) -m pytest -q

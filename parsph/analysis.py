@@ -12,9 +12,10 @@ from pathlib import Path
 
 import numpy as np
 
-from .integrate import CellList
-from .kernels.clusters import cluster_labels
-from .particles import FLUID
+from .neighbour_lists import linked_groups
+from .particles import Kind
+
+FLUID = Kind.FLUID
 
 #: Reference data shipped with the package: Martin & Moyce (1952), Phil. Trans.
 #: R. Soc. A 244, 312-324, square-column surge front (the file's header names
@@ -28,9 +29,7 @@ def bulk_mask(pos: np.ndarray, radius: float) -> np.ndarray:
     n = len(pos)
     if n == 0:
         return np.zeros(0, dtype=bool)
-    pos = np.ascontiguousarray(pos, dtype=np.float64)
-    grid = CellList(pos, n, np.arange(n, dtype=np.int64), radius, (0.0, 0.0))
-    labels = cluster_labels(pos, n, *grid.args(), radius)
+    labels = linked_groups(pos, radius)
     values, counts = np.unique(labels, return_counts=True)
     return labels == values[np.argmax(counts)]
 
@@ -121,34 +120,51 @@ def surface_elevation(snapshot: dict, x: float, half_width: float, radius: float
 def wall_displacement(snapshot: dict, first: dict) -> np.ndarray:
     """Mean displacement of the moving wall particles since ``first`` (both sorted
     by id), zero when nothing moves: the frame of a moving tank."""
-    moving = first["kind"] == 2
+    moving = first["kind"] == Kind.MOVING_WALL
     if not moving.any():
         return np.zeros(2)
     return (snapshot["position"][moving] - first["position"][moving]).mean(axis=0)
 
 
-def penetrations(path, name) -> int:
-    """Fluid particles of a snapshot that are behind a wall line (on the dry
-    side, within the wall's length), the walls where their motions have them."""
-    import yaml
+def wall_lines(path, snapshot: dict = None):
+    """The walls of a run's file as (starts, ends, normals, names): as set up, or
+    where they are in ``snapshot`` (its ``wall_shift``, present when walls move)."""
+    from .io import read_attrs
+    try:
+        walls = read_attrs(path, "walls")
+    except KeyError:
+        raise ValueError(f"{path}: no /walls group (written by parsph before 0.2?)") from None
+    starts = np.asarray(walls.get("start", np.zeros((0, 2))), dtype=float).reshape(-1, 2)
+    ends = np.asarray(walls.get("end", np.zeros((0, 2))), dtype=float).reshape(-1, 2)
+    normals = np.asarray(walls.get("normal", np.zeros((0, 2))), dtype=float).reshape(-1, 2)
+    names = [str(n) for n in np.atleast_1d(walls.get("name", []))]
+    if snapshot is not None and "wall_shift" in snapshot:
+        shift = np.asarray(snapshot["wall_shift"]).reshape(-1, 2)
+        starts, ends = starts + shift, ends + shift
+    return starts, ends, normals, names
 
-    from .config import parse_case
-    from .io import read_attrs, read_snapshot
-    from .motion import make_motion
-    from .scene import behind_walls
-    import dataclasses
 
-    case = parse_case(yaml.safe_load(read_attrs(path)["case"]))
+def behind(pos: np.ndarray, starts, ends, normals, depth: float = 0.0) -> np.ndarray:
+    """True for points more than ``depth`` behind a wall line (on its dry side),
+    within the wall's length."""
+    out = np.zeros(len(pos), dtype=bool)
+    for a, b, n in zip(starts, ends, normals):
+        ab = b - a
+        t = (pos - a) @ ab / (ab @ ab)
+        d = (pos - a) @ n
+        out |= (t >= 0.0) & (t <= 1.0) & (d < -depth)
+    return out
+
+
+def penetrations(path, name, depth: float = 0.0) -> int:
+    """Fluid particles of a snapshot that are more than ``depth`` behind a wall
+    line (on the dry side, within the wall's length), the walls where they are
+    at that time."""
+    from .io import read_snapshot
     snap = read_snapshot(path, name)
-    t = float(snap["time"])
-    walls = []
-    for w in case.walls:
-        shift = make_motion(case.motions[w.motion]).displacement(t) if w.motion else np.zeros(2)
-        walls.append(dataclasses.replace(w, start=tuple(np.add(w.start, shift)),
-                                         end=tuple(np.add(w.end, shift))))
-    moved = dataclasses.replace(case, walls=walls)
+    starts, ends, normals, _ = wall_lines(path, snap)
     fluid = snap["position"][snap["kind"] == FLUID]
-    return int(behind_walls(fluid, moved, 0.0).sum())
+    return int(behind(fluid, starts, ends, normals, depth).sum())
 
 
 def surface_profile(snapshot: dict, x0: float, x1: float, dx: float, radius: float):

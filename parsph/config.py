@@ -18,6 +18,10 @@ from pathlib import Path
 
 import yaml
 
+from .boundary.catalogue import DEFAULT as DEFAULT_METHOD
+from .boundary.catalogue import METHODS
+from .boundary.catalogue import describe as describe_methods
+
 AUTO = "auto"
 
 
@@ -124,15 +128,14 @@ class PhysicsConfig:
 
 @dataclass(frozen=True)
 class BoundaryConfig:
-    method: str = text(
-        "lennard_jones", "'lennard_jones': one row of repulsive wall particles (the seed paper); "
-        "'dummy': layers of wall particles in the SPH sums (Adami et al. 2012)",
-        choices=("lennard_jones", "dummy"))
+    method: str = text(DEFAULT_METHOD, describe_methods(), choices=tuple(METHODS))
     spacing: typing.Union[float, str] = number(
-        AUTO, "wall-particle spacing, m; 'auto' = dx / 2 (lennard_jones) or dx (dummy)",
+        AUTO, "wall-particle spacing, m; 'auto' = " + ", ".join(
+            f"{m.spacing_in_dx:g} dx ({m.name})" for m in METHODS.values()),
         gt=0.0, auto=True)
     layers: typing.Union[float, str] = number(
-        AUTO, "dummy walls: layers behind each wall; 'auto' = enough to fill 2h",
+        AUTO, "layers of wall particles behind each wall (methods with layers); 'auto' = "
+        "enough to fill 2h",
         ge=1, le=10, auto=True, integer=True)
     r0: typing.Union[float, str] = number(
         AUTO, "Lennard-Jones cut-off, m; 'auto' = the wall-particle spacing", gt=0.0, auto=True)
@@ -226,8 +229,8 @@ class GuardConfig:
         0.01, "stop when more than this fraction of the initial fluid particles leaves the "
         "domain in one step", gt=0.0, le=1.0)
     wall_crossing: bool = flag(True, "stop when a fluid particle is through a wall: behind "
-                               "its line (Lennard-Jones), or beyond its first layer of "
-                               "particles (dummy walls)")
+                               "its line (a row of particles on the line), or beyond its first "
+                               "layer of particles (walls of layers)")
 
 
 @dataclass(frozen=True)
@@ -486,7 +489,7 @@ def wall_spacing(case: CaseConfig) -> float:
     """Spacing of wall particles along a wall."""
     if case.boundary.spacing != AUTO:
         return case.boundary.spacing
-    return case.particles.dx * (0.5 if case.boundary.method == "lennard_jones" else 1.0)
+    return case.particles.dx * METHODS[case.boundary.method].spacing_in_dx
 
 
 def check_geometry(case: CaseConfig) -> None:

@@ -7,9 +7,10 @@ Checks (``guard:`` in the case file):
 - a fluid particle faster than ``guard.max_speed`` (default c0: a weakly
   compressible model is meaningless at Mach 1);
 - a density outside ``rho0 (1 +- guard.density_band)``;
-- a fluid particle through a wall: behind its line (Lennard-Jones walls) or
-  beyond its first layer of dummy particles (dummy walls), within the wall's
-  length, the wall where its motion has it at that time;
+- a fluid particle through a wall: deeper behind its line than the boundary
+  method's crossing depth (0 for a row of particles on the line, the first
+  layer for walls of layers), within the wall's length, the wall where its
+  motion has it at that time;
 - more than ``guard.outflow_per_step`` of the fluid leaving the domain in one
   step (a flow resolved at a stable step moves each particle a fraction of h
   per step, so only a thin sheet can leave at once; a burst is a blow-up);
@@ -30,7 +31,7 @@ import numpy as np
 from . import config as cfg
 from .kernels import guard as kernels
 from .kernels import stepping
-from .scene import _inward_normal, water_centre
+from .kernels.state import SOUND
 
 QUANTITY = {
     kernels.NOT_FINITE: "non-finite value",
@@ -64,8 +65,14 @@ class Finding:
 
 
 class Guard:
-    def __init__(self, case: cfg.CaseConfig, par, initial_dt: float, motions: list):
-        g = case.guard
+    """The checks of ``guard`` (a :class:`parsph.config.GuardConfig`) on the
+    fluid of one rank; ``lines`` are the scene's walls
+    (:class:`parsph.scene.WallLines`), ``crossing_depth`` and ``crossing_text``
+    the boundary method's."""
+
+    def __init__(self, guard: cfg.GuardConfig, par, initial_dt: float, lines,
+                 crossing_depth: float, crossing_text: str):
+        g = guard
         self.enabled = g.enabled
         self.rho0 = par.rho0
         self.band = g.density_band
@@ -73,34 +80,14 @@ class Guard:
         self.max_speed_auto = g.max_speed == cfg.AUTO
         self.dt_floor = 0.01 * initial_dt if g.dt_floor == cfg.AUTO else float(g.dt_floor)
         self.outflow_fraction = g.outflow_per_step
-        self.check_walls = g.wall_crossing and bool(case.walls)
-        # how far behind a wall line a particle is through the wall: Lennard-Jones
-        # particles sit on the line; the first layer of dummy particles sits half
-        # a spacing behind it, and fluid may touch the line itself
-        self.crossing_depth = 0.5 * par.wall_spacing if par.boundary == "dummy" else 0.0
-        centre = water_centre(case)
-        self.starts = np.array([w.start for w in case.walls], dtype=float).reshape(-1, 2)
-        self.ends = np.array([w.end for w in case.walls], dtype=float).reshape(-1, 2)
-        self.normals = np.array([_inward_normal(w, centre) for w in case.walls],
-                                dtype=float).reshape(-1, 2)
-        names = list(case.motions)
-        self.wall_motion = [motions[names.index(w.motion)] if w.motion else None
-                            for w in case.walls]
-        self.wall_names = [w.name or f"walls[{k}]" for k, w in enumerate(case.walls)]
+        self.check_walls = g.wall_crossing and len(lines) > 0
+        self.crossing_depth = crossing_depth
+        self.crossing_text = crossing_text
+        self.lines = lines
         # extremes seen on this rank (reduced over ranks for the summary)
         self.largest_deviation = 0.0
         self.largest_speed = 0.0
         self.closest_approach = math.inf
-
-    def wall_lines(self, t: float):
-        """Wall ends where their motions have them at time t."""
-        starts, ends = self.starts.copy(), self.ends.copy()
-        for k, motion in enumerate(self.wall_motion):
-            if motion is not None:
-                shift = motion.displacement(t)
-                starts[k] += shift
-                ends[k] += shift
-        return starts, ends
 
     def inspect(self, fluid, t: float) -> Finding | None:
         """The owned fluid after a step that ended at time t; None if all is well."""
@@ -115,16 +102,13 @@ class Guard:
         else:
             return Finding(code, self._describe(code, fluid, i, value))
         if self.check_walls:
-            starts, ends = self.wall_lines(t)
-            d, i, w = kernels.wall_clearance(n, fluid.pos, starts, ends, self.normals)
+            starts, ends = self.lines.at(t)
+            d, i, w = kernels.wall_clearance(n, fluid.pos, starts, ends, self.lines.normals)
             self.closest_approach = min(self.closest_approach, d)
             if d < -self.crossing_depth:
-                where = ("behind the wall line" if self.crossing_depth == 0.0 else
-                         f"beyond the first layer of dummy particles, "
-                         f"{self.crossing_depth:.3g} m behind the line")
                 return Finding(WALL_CROSSING, (
                     f"fluid particle {fluid.ids[i]} at {_at(fluid.pos[i])} is {-d:.3g} m behind "
-                    f"wall {self.wall_names[w]!r}: {where} (guard.wall_crossing)"))
+                    f"wall {self.lines.names[w]!r}: {self.crossing_text} (guard.wall_crossing)"))
         return None
 
     def _describe(self, code, fluid, i, value) -> str:
@@ -154,22 +138,22 @@ class Guard:
             f"= {self.outflow_fraction:g} of the fluid (at most {limit}); the fastest, "
             f"particle {fluid.ids[i]} at {_at(fluid.pos[i])}, at {speed:.4g} m/s"))
 
-    def dt_finding(self, fluid, rates, par, cfl, force_factor, dt: float) -> Finding | None:
+    def dt_finding(self, fluid, evaluator, par, cfl, force_factor, dt: float) -> Finding | None:
         """The automatic step fell below the floor: name the particle that sets
         it, on the rank that owns it (None elsewhere)."""
         n = fluid.n_owned
         if n == 0:
             return None
-        local, i = stepping.stable_dt(n, par.h, rates.acc, rates.state, rates.mu_max, cfl,
-                                      force_factor)
+        ev = evaluator
+        local, i = stepping.stable_dt(n, par.h, ev.acc, ev.state, ev.mu_max, cfl, force_factor)
         if i < 0 or local > dt:
             return None
-        acc = float(np.hypot(*rates.acc[i]))
+        acc = float(np.hypot(*ev.acc[i]))
         return Finding(DT_FLOOR, (
             f"the time step fell to {dt:.3g} s < guard.dt_floor = {self.dt_floor:.3g} s, set by "
             f"fluid particle {fluid.ids[i]} at {_at(fluid.pos[i])} (acceleration {acc:.4g} "
-            f"m/s^2, sound speed {rates.state[i, 7]:.4g} m/s, viscous rate "
-            f"{rates.mu_max[i]:.4g} m/s)"))
+            f"m/s^2, sound speed {ev.state[i, SOUND]:.4g} m/s, viscous rate "
+            f"{ev.mu_max[i]:.4g} m/s)"))
 
 
 def pick(findings: list) -> Finding:

@@ -86,3 +86,21 @@ def make_motion(cfg):
     if cfg.kind == "constant":
         return ConstantMotion(cfg.velocity, cfg.start, cfg.duration, cfg.ramp)
     return SineMotion(cfg.amplitude, cfg.frequency, cfg.ramp)
+
+
+def move_walls(walls, motions, t: float, with_acceleration: bool) -> None:
+    """Put every wall entry (owned and halo) whose ``motion`` indexes ``motions``
+    where that motion has it at t: the exact integral of the prescribed
+    velocity, computed alike on every rank; with ``with_acceleration`` also set
+    ``walls.acc`` (the boundary methods that feel it)."""
+    for k, motion in enumerate(motions):
+        mine = walls.motion == k
+        walls.pos[mine] = walls.origin[mine] + motion.displacement(t)
+        walls.vel[mine] = motion.velocity(t)
+        if with_acceleration:
+            walls.acc[mine] = motion.acceleration(t)
+
+
+def fastest_wall(motions, t: float) -> float:
+    """Largest speed of any wall motion at t, m/s (0 without motions)."""
+    return max((float(np.linalg.norm(m.velocity(t))) for m in motions), default=0.0)

@@ -7,12 +7,19 @@ them. Kernels write owned entries only.
 
 from __future__ import annotations
 
+from enum import IntEnum
+
 import numpy as np
 
-#: Particle kinds as stored in the output's ``kind`` dataset.
-FLUID = 0
-FIXED_WALL = 1
-MOVING_WALL = 2
+
+class Kind(IntEnum):
+    """Particle kinds, as stored in the output's ``kind`` dataset (int8)."""
+    FLUID = 0
+    FIXED_WALL = 1
+    MOVING_WALL = 2
+
+
+FLUID, FIXED_WALL, MOVING_WALL = Kind.FLUID, Kind.FIXED_WALL, Kind.MOVING_WALL
 
 
 class ParticleSet:

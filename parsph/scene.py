@@ -10,10 +10,13 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from . import boundary
 from .config import AUTO, CaseConfig, CaseError, wall_spacing
+from .kernels import records
 from .kernels.eos import density_from_pressure
-from .kernels.smoothing import KERNELS, SUPPORT
-from .particles import FIXED_WALL, FLUID, MOVING_WALL, ParticleSet
+from .kernels.smoothing import KERNELS, SUPPORT, normalisation_2d
+from .motion import make_motion
+from .particles import Kind, ParticleSet
 
 
 @dataclass(frozen=True)
@@ -49,6 +52,106 @@ class Parameters:
 
     def as_attrs(self) -> dict:
         return {k: getattr(self, k) for k in self.__dataclass_fields__}
+
+    def smoothing(self) -> records.Smoothing:
+        inv_h = 1.0 / self.h
+        grad_norm = normalisation_2d(self.h, self.kernel) * inv_h * inv_h
+        return records.Smoothing(self.kernel, self.h, inv_h, grad_norm, self.support,
+                                 0.01 * self.h * self.h)
+
+    def tait(self) -> records.Tait:
+        return records.Tait(self.rho0, self.c0, self.gamma,
+                            self.rho0 * self.c0 * self.c0 / self.gamma)
+
+    def viscosity(self) -> records.Viscosity:
+        return records.Viscosity(self.alpha, self.beta, self.with_viscosity)
+
+    def flow(self) -> records.Flow:
+        """Gravity along -y, and the delta-SPH constants."""
+        return records.Flow(0.0, -self.gravity, 2.0 * self.delta * self.h * self.c0,
+                            self.rho0 / (self.c0 * self.c0))
+
+
+@dataclass(frozen=True)
+class WallLines:
+    """The walls of a scene as segments, as set up: ends (W, 2), unit normals into
+    the water (W, 2), names, and the index of each wall's motion in ``motions``
+    (-1 for a fixed wall). What the guard and the post-processing know of walls."""
+    starts: np.ndarray
+    ends: np.ndarray
+    normals: np.ndarray
+    names: tuple
+    motion: np.ndarray
+    motions: tuple
+
+    def __len__(self) -> int:
+        return len(self.names)
+
+    @property
+    def any_moving(self) -> bool:
+        return bool((self.motion >= 0).any())
+
+    def shifts(self, t: float) -> np.ndarray:
+        """Displacement (W, 2) of every wall at time t from where it starts."""
+        out = np.zeros((len(self), 2))
+        for k, m in enumerate(self.motion):
+            if m >= 0:
+                out[k] = self.motions[m].displacement(t)
+        return out
+
+    def at(self, t: float):
+        """Wall ends ``(starts, ends)`` where their motions have them at time t."""
+        shift = self.shifts(t)
+        return self.starts + shift, self.ends + shift
+
+    def meets_other(self, point, index: int, tol: float) -> bool:
+        """True when ``point`` lies within ``tol`` of a wall other than ``index``."""
+        p = np.asarray(point)
+        for k in range(len(self)):
+            if k == index:
+                continue
+            a, b = self.starts[k], self.ends[k]
+            t = np.clip(np.dot(p - a, b - a) / np.dot(b - a, b - a), 0.0, 1.0)
+            if np.linalg.norm(a + t * (b - a) - p) <= tol:
+                return True
+        return False
+
+
+def wall_lines(case: CaseConfig) -> WallLines:
+    """The case's walls as :class:`WallLines`, with their motions built."""
+    centre = water_centre(case)
+    names = list(case.motions)
+    motions = tuple(make_motion(case.motions[n]) for n in names)
+    w = case.walls
+    return WallLines(
+        starts=np.array([x.start for x in w], dtype=float).reshape(-1, 2),
+        ends=np.array([x.end for x in w], dtype=float).reshape(-1, 2),
+        normals=np.array([_inward_normal(x, centre) for x in w], dtype=float).reshape(-1, 2),
+        names=tuple(x.name or f"walls[{k}]" for k, x in enumerate(w)),
+        motion=np.array([names.index(x.motion) if x.motion else -1 for x in w], dtype=np.int64),
+        motions=motions)
+
+
+@dataclass
+class Scene:
+    """Everything the run is built from, made once from the validated case: the
+    parameters, the particles (every rank builds the whole scene, then keeps its
+    share), the wall lines and motions, the removal box and the boundary method."""
+    par: Parameters
+    fluid: ParticleSet
+    walls: ParticleSet
+    lines: WallLines
+    box: tuple
+    method: type
+
+
+def build_scene(case: CaseConfig) -> Scene:
+    par = resolve_parameters(case)
+    method = boundary.method_class(case.boundary.method)
+    fluid = build_fluid(case, par)
+    lines = wall_lines(case)
+    walls = build_walls(lines, par, method, len(fluid), lambda x: water_surface(case, x))
+    return Scene(par, fluid, walls, lines, removal_box(case, par), method)
 
 
 def water_depth(case: CaseConfig) -> float:
@@ -98,6 +201,7 @@ def build_fluid(case: CaseConfig, par: Parameters, first_id: int = 0) -> Particl
     carries the volume dx^2: m = rho dx^2.
     """
     blocks = []
+    lines = wall_lines(case)
     clearance = case.particles.wall_clearance
     clearance = 0.5 * par.dx if clearance == AUTO else float(clearance)
     for k, b in enumerate(case.fluid):
@@ -107,23 +211,35 @@ def build_fluid(case: CaseConfig, par: Parameters, first_id: int = 0) -> Particl
         p = p[p[:, 1] < surface_height(b, p[:, 0])]
         # water fills what is in front of the walls, half a spacing clear of them
         # unless asked otherwise
-        p = p[~behind_walls(p, case, clearance * (1.0 - 1e-9))]
+        p = p[~behind_lines(p, lines, clearance * (1.0 - 1e-9))]
         if len(p) == 0:
             raise CaseError(f"fluid[{k}] = x {list(b.x)}, y {list(b.y)}: no water left: "
                             f"it is all behind (or within particles.wall_clearance = "
                             f"{clearance:g} m of) the walls")
         blocks.append(p)
     pos = np.concatenate(blocks) if blocks else np.empty((0, 2))
-    surface = np.full(len(pos), -np.inf)
-    for b in case.fluid:
-        inside = (pos[:, 0] >= b.x[0]) & (pos[:, 0] <= b.x[1])
-        surface[inside] = np.maximum(surface[inside], surface_height(b, pos[inside, 0]))
-    p = par.rho0 * par.gravity * (surface - pos[:, 1])
-    rho = np.array([density_from_pressure(pi, par.rho0, par.c0, par.gamma) for pi in p])
+    rho = hydrostatic_density(pos, water_surface(case, pos[:, 0]), par)
     mass = rho * par.dx * par.dx
     ids = first_id + np.arange(len(pos), dtype=np.int64)
-    kind = np.full(len(pos), FLUID, dtype=np.int8)
+    kind = np.full(len(pos), Kind.FLUID, dtype=np.int8)
     return ParticleSet(pos, np.zeros_like(pos), rho, mass, ids, kind)
+
+
+def water_surface(case: CaseConfig, x: np.ndarray) -> np.ndarray:
+    """Height of the water's top at x as set up (the highest block over x), -inf
+    where there is no water."""
+    x = np.asarray(x, dtype=float)
+    surface = np.full(len(x), -np.inf)
+    for b in case.fluid:
+        inside = (x >= b.x[0]) & (x <= b.x[1])
+        surface[inside] = np.maximum(surface[inside], surface_height(b, x[inside]))
+    return surface
+
+
+def hydrostatic_density(pos: np.ndarray, surface: np.ndarray, par: Parameters) -> np.ndarray:
+    """Inverse Tait density of the pressure rho0 g (surface - y)."""
+    p = par.rho0 * par.gravity * (surface - pos[:, 1])
+    return np.array([density_from_pressure(pi, par.rho0, par.c0, par.gamma) for pi in p])
 
 
 def _inward_normal(w, fluid_centre):
@@ -154,36 +270,41 @@ def surface_height(block, x: np.ndarray) -> np.ndarray:
     return top
 
 
-def behind_walls(pos: np.ndarray, case: CaseConfig, clearance: float) -> np.ndarray:
+def behind_lines(pos: np.ndarray, lines: WallLines, clearance: float,
+                 starts=None, ends=None) -> np.ndarray:
     """True for points closer than ``clearance`` to a wall's water side, or behind
-    it, within the wall's length: where no water particle may be."""
+    it, within the wall's length: where no water particle may be. ``starts`` and
+    ``ends`` default to the walls as set up (pass ``lines.at(t)`` for moved walls)."""
+    starts = lines.starts if starts is None else starts
+    ends = lines.ends if ends is None else ends
     out = np.zeros(len(pos), dtype=bool)
-    centre = water_centre(case)
-    for w in case.walls:
-        a, b = np.array(w.start), np.array(w.end)
+    for k in range(len(lines)):
+        a, b = starts[k], ends[k]
         ab = b - a
         t = (pos - a) @ ab / (ab @ ab)
-        d = (pos - a) @ _inward_normal(w, centre)
+        d = (pos - a) @ lines.normals[k]
         out |= (t >= 0.0) & (t <= 1.0) & (d < clearance)
     return out
 
 
-def _wall_line(w, spacing, fluid_centre):
-    """Particles along the wall line, ends included (Lennard-Jones walls)."""
-    a, b = np.array(w.start), np.array(w.end)
+def line_points(lines: WallLines, k: int, spacing: float):
+    """Particles along wall ``k``'s line, ends included, and their normals."""
+    a, b = lines.starts[k], lines.ends[k]
     n = max(int(round(np.linalg.norm(b - a) / spacing)), 1)
     t = np.linspace(0.0, 1.0, n + 1)[:, None]
-    return a + t * (b - a), np.tile(_inward_normal(w, fluid_centre), (n + 1, 1))
+    return a + t * (b - a), np.tile(lines.normals[k], (n + 1, 1))
 
 
-def _wall_layers(w, spacing, layers, fluid_centre, extend_start, extend_end):
-    """Layers of dummy particles behind the wall, on the side away from the water,
-    at (k + 1/2) spacing from the wall line; continued past an end that meets
+def layer_points(lines: WallLines, k: int, spacing: float, layers: int):
+    """Layers of particles behind wall ``k``, on the side away from the water,
+    at (j + 1/2) spacing from the wall line; continued past an end that meets
     another wall by the layers' depth, so that the corner is filled."""
-    a, b = np.array(w.start), np.array(w.end)
+    a, b = lines.starts[k], lines.ends[k]
+    extend_start = lines.meets_other(a, k, spacing)
+    extend_end = lines.meets_other(b, k, spacing)
     length = np.linalg.norm(b - a)
     tangent = (b - a) / length
-    normal = _inward_normal(w, fluid_centre)
+    normal = lines.normals[k]
     n_along = max(int(round(length / spacing)), 1)
     step = length / n_along
     along = (np.arange(-layers * extend_start, n_along + layers * extend_end) + 0.5) * step
@@ -191,19 +312,6 @@ def _wall_layers(w, spacing, layers, fluid_centre, extend_start, extend_end):
     s, d = np.meshgrid(along, depth, indexing="xy")
     points = a + s.ravel()[:, None] * tangent - d.ravel()[:, None] * normal
     return points, np.tile(normal, (len(points), 1))
-
-
-def _meets_other_wall(point, index, walls, tol):
-    """True when ``point`` lies within ``tol`` of a wall other than ``walls[index]``."""
-    p = np.asarray(point)
-    for k, w in enumerate(walls):
-        if k == index:
-            continue
-        a, b = np.array(w.start), np.array(w.end)
-        t = np.clip(np.dot(p - a, b - a) / np.dot(b - a, b - a), 0.0, 1.0)
-        if np.linalg.norm(a + t * (b - a) - p) <= tol:
-            return True
-    return False
 
 
 def _drop_close(points, tol):
@@ -225,39 +333,35 @@ def _drop_close(points, tol):
     return np.array(kept, dtype=np.int64)
 
 
-def build_walls(case: CaseConfig, par: Parameters, first_id: int,
-                fluid: ParticleSet = None) -> ParticleSet:
-    """Wall particles: one row along each wall line (Lennard-Jones walls) or
-    ``wall_layers`` layers behind it (dummy walls). Particles closer than half
-    the spacing to one already placed (shared corners) are dropped."""
-    centre = water_centre(case)
-    if par.boundary == "lennard_jones":
-        points = [_wall_line(w, par.wall_spacing, centre) for w in case.walls]
-    else:
-        points = [_wall_layers(w, par.wall_spacing, par.wall_layers, centre,
-                               _meets_other_wall(w.start, k, case.walls, par.wall_spacing),
-                               _meets_other_wall(w.end, k, case.walls, par.wall_spacing))
-                  for k, w in enumerate(case.walls)]
-    names = list(case.motions)
+def build_walls(lines: WallLines, par: Parameters, method, first_id: int,
+                surface) -> ParticleSet:
+    """Wall particles where the boundary method puts them (``method.wall_points``),
+    with its mass and initial density; particles closer than half the spacing to
+    one already placed (shared corners) are dropped. ``surface(x)`` is the
+    water's top at x as set up."""
+    points = method.wall_points(lines, par)
     if points:
         keep = _drop_close(np.concatenate([p for p, _ in points]), 0.5 * par.wall_spacing)
         pos = np.concatenate([p for p, _ in points])[keep]
         normal = np.concatenate([q for _, q in points])[keep]
-        motion = np.concatenate([np.full(len(p), names.index(w.motion) if w.motion else -1)
-                                 for (p, _), w in zip(points, case.walls)])[keep]
+        motion = np.concatenate([np.full(len(p), m) for (p, _), m
+                                 in zip(points, lines.motion)])[keep]
     else:
         pos, normal, motion = np.empty((0, 2)), np.empty((0, 2)), np.empty(0, dtype=int)
     n = len(pos)
     ids = first_id + np.arange(n, dtype=np.int64)
-    mass = par.rho0 * par.wall_spacing ** 2 if par.boundary == "dummy" else 0.0
-    kind = np.where(motion >= 0, MOVING_WALL, FIXED_WALL).astype(np.int8)
-    return ParticleSet(pos, np.zeros_like(pos), np.full(n, par.rho0), np.full(n, mass), ids,
-                       kind, extra={"normal": normal, "motion": motion.astype(np.int64),
-                                    "origin": pos.copy()})
+    kind = np.where(motion >= 0, Kind.MOVING_WALL, Kind.FIXED_WALL).astype(np.int8)
+    rho = method.initial_wall_density(pos, par, surface)
+    extra = {"normal": normal, "motion": motion.astype(np.int64), "origin": pos.copy()}
+    if method.uses_wall_acceleration:
+        extra["acc"] = np.zeros_like(pos)
+    return ParticleSet(pos, np.zeros_like(pos), rho, np.full(n, method.wall_mass(par)), ids,
+                       kind, extra=extra)
 
 
-def domain_box(case: CaseConfig, par: Parameters):
-    """Region outside which fluid particles are removed: ((x_min, x_max), (y_min, y_max))."""
+def removal_box(case: CaseConfig, par: Parameters):
+    """Region outside which fluid particles are removed (the case's ``domain``):
+    ((x_min, x_max), (y_min, y_max))."""
     xs = [v for b in case.fluid for v in b.x] + [p[0] for w in case.walls for p in (w.start, w.end)]
     ys = [v for b in case.fluid for v in b.y] + [p[1] for w in case.walls for p in (w.start, w.end)]
     pad = par.support

@@ -31,7 +31,8 @@ def main():
     ap.add_argument("--end", type=float, default=0.15, help="simulated seconds per run")
     ap.add_argument("--dx", type=float, nargs="+", default=[0.005, 0.0025],
                     help="particle spacings to run (default: paper's and half of it)")
-    ap.add_argument("--boundary", default="lennard_jones", choices=["lennard_jones", "dummy"])
+    ap.add_argument("--boundary", default=None,
+                    help="boundary.method of the runs (default: the case's default)")
     ap.add_argument("--record", action="store_true", help="write scripts/results/bench.txt")
     ap.add_argument("--guard-cost", action="store_true",
                     help="time the run guard: on and off, alternately, three times each")
@@ -39,16 +40,18 @@ def main():
 
     cache = tempfile.mkdtemp(prefix="parsph-bench-cache-")
     os.environ["NUMBA_CACHE_DIR"] = cache        # before numba is imported: a cold compile
-    from parsph.config import load_case
-    from parsph.simulation import Simulation
+    import parsph
+    from parsph.boundary import DEFAULT, METHODS
+    args.boundary = args.boundary or DEFAULT
+    if args.boundary not in METHODS:
+        ap.error(f"--boundary {args.boundary}: one of {', '.join(METHODS)}")
 
     case_file = ROOT / "cases" / "dam_break.yaml"
     out = Path(tempfile.mkdtemp(prefix="parsph-bench-")) / "bench.h5"
 
     def run(overrides):
-        case = load_case(case_file, [*overrides, f"boundary.method={args.boundary}",
-                                     "output.progress=false"])
-        return Simulation(case, output=out, log=lambda *a: None).run()
+        return parsph.run(case_file, [*overrides, f"boundary.method={args.boundary}",
+                                      "output.progress=false"], output=out)
 
     t0 = time.perf_counter()
     run(["time.end=0.0005", "particles.dx=0.02", "output.interval=1"])

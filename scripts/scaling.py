@@ -8,31 +8,29 @@ thread per rank; the table gives wall seconds (compile excluded: the first
 step is left out), the parallel efficiency T1 / (2 T2), the share of rank 0's
 time spent communicating (rebalance, migration, halo build and refresh) and
 the load imbalance (max / mean fluid particles per rank, over the rebuilds).
-Set OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 when root.
+Runs are started through :mod:`parsph.launch` (Open MPI's settings as root included).
 """
 
 import argparse
 import os
-import subprocess
-import sys
 import tempfile
 from pathlib import Path
 
 import h5py
 
+from parsph import launch
+
 ROOT = Path(__file__).resolve().parent.parent
 
 
 def run(ranks, dx, end, out):
-    env = dict(os.environ, NUMBA_NUM_THREADS="1", OMPI_ALLOW_RUN_AS_ROOT="1",
-               OMPI_ALLOW_RUN_AS_ROOT_CONFIRM="1")
-    cmd = [sys.executable, "-m", "parsph", str(ROOT / "cases" / "dam_break.yaml"),
-           "--set", f"particles.dx={dx}", "--set", f"time.end={end}",
-           "--set", f"output.interval={end}", "--set", "output.progress=false",
-           "--output", str(out)]
-    if ranks > 1:
-        cmd = ["mpirun", "-n", str(ranks), "--oversubscribe", "-x", "NUMBA_NUM_THREADS"] + cmd
-    subprocess.run(cmd, check=True, env=env, stdout=subprocess.DEVNULL)
+    args = ["-m", "parsph", str(ROOT / "cases" / "dam_break.yaml"),
+            "--set", f"particles.dx={dx}", "--set", f"time.end={end}",
+            "--set", f"output.interval={end}", "--set", "output.progress=false",
+            "--output", str(out)]
+    result = launch.run(args, ranks=ranks, env=dict(os.environ, NUMBA_NUM_THREADS="1"))
+    if result.returncode != 0:
+        raise SystemExit(f"scaling: run failed ({result.returncode}): {result.stderr[-2000:]}")
     with h5py.File(out, "r") as f:
         return dict(f["summary"].attrs)
 

@@ -24,7 +24,7 @@ measured against a reference that does not come from the code:
                   same variant (self-convergence, not a reference)
 
 The variant ``paper`` (the case as it is) always runs; ``--variant`` adds
-built-in ones (delta, wendland, dummy) or NAME=KEY=VAL,KEY=VAL of your own.
+built-in ones (delta, wendland, dummy, dynamic) or NAME=KEY=VAL,KEY=VAL of your own.
 A run that exits with a nonzero status (refused case, stability guard,
 timeout) is a row whose outcome is ``stopped: <its last stderr line>``, with
 empty errors. Writes DIR/SCENE.csv and DIR/SCENE.png (error against the loop
@@ -35,7 +35,10 @@ Output files are DIR/SCENE_VARIANT_dxDX.h5 (default DIR: study_SCENE/), each
 with a .log (the run's output) and a .json record (its overrides, exit status
 and outcome). ``--reuse`` keeps the files that already hold a /summary, and
 the recorded outcome of a run that stopped, unless the record shows other
-overrides or ranks. ``--dx-for NAME=DX,DX`` gives a variant its own ladder.
+overrides or ranks. ``--dx-for NAME=DX,DX`` gives a variant its own ladder. ``--merge CSV`` runs
+only the variants named (not ``paper``) and puts their rows into an existing
+table in place of any rows of the same variants, keeping the others; the
+CSV and PNG are then drawn from the merged table.
 Each rank uses NUMBA_NUM_THREADS threads (1 unless set).
 """
 
@@ -43,11 +46,9 @@ import argparse
 import csv
 import json
 import math
-import os
 import re
 import shutil
 import signal
-import subprocess
 import sys
 import textwrap
 from dataclasses import dataclass
@@ -59,6 +60,7 @@ ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
 sys.path.insert(0, str(ROOT / "scripts"))
 
+from parsph import launch  # noqa: E402
 from parsph.io import read_attrs  # noqa: E402
 
 #: Shorthand variants: the case's options beyond the seed paper's method.
@@ -67,6 +69,7 @@ BUILTIN_VARIANTS = {
     "delta": ["physics.density_diffusion=0.1"],
     "wendland": ["particles.kernel=wendland_c2", "particles.h_factor=2.0"],
     "dummy": ["boundary.method=dummy"],
+    "dynamic": ["boundary.method=dynamic"],
 }
 
 RUN_COLUMNS = ["scene", "variant", "dx", "ranks", "particles", "fluid_particles", "steps",
@@ -266,25 +269,11 @@ def last_message(stderr, status=None):
 
 def run_parsph(case, overrides, out, ranks, timeout):
     """One run; returns (exit status or None on timeout, stdout, stderr)."""
-    cmd = [sys.executable, "-m", "parsph", str(case), "--output", str(out)]
+    args = ["-m", "parsph", str(case), "--output", str(out)]
     for o in overrides:
-        cmd += ["--set", o]
-    env = dict(os.environ)
-    env.setdefault("NUMBA_NUM_THREADS", "1")
-    if ranks > 1:
-        env.setdefault("OMPI_ALLOW_RUN_AS_ROOT", "1")
-        env.setdefault("OMPI_ALLOW_RUN_AS_ROOT_CONFIRM", "1")
-        cmd = ["mpirun", "-n", str(ranks), "--oversubscribe",
-               "-x", f"NUMBA_NUM_THREADS={env['NUMBA_NUM_THREADS']}"] + cmd
-    proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
-                            env=env, start_new_session=True)
-    try:
-        stdout, stderr = proc.communicate(timeout=timeout)
-        return proc.returncode, stdout, stderr
-    except subprocess.TimeoutExpired:
-        os.killpg(proc.pid, signal.SIGKILL)   # the run's own process group (mpirun and ranks)
-        stdout, stderr = proc.communicate()
-        return None, stdout, stderr
+        args += ["--set", o]
+    result = launch.run(args, ranks=ranks, timeout=timeout)
+    return result.returncode, result.stdout, result.stderr
 
 
 def read_record(path):
@@ -397,6 +386,39 @@ def columns(scene_name):
     return RUN_COLUMNS + list(scene.errors) + scene.measured
 
 
+def read_csv(path):
+    """Rows of a table written by :func:`write_csv`, numbers as numbers, empty
+    cells left out (as in rows the study makes)."""
+    rows = []
+    with open(path, newline="") as fh:
+        for raw in csv.DictReader(fh):
+            row = {}
+            for k, v in raw.items():
+                if v == "":
+                    continue
+                if k in ("ranks", "particles", "fluid_particles", "steps"):
+                    row[k] = int(v)
+                elif k in ("scene", "variant", "outcome"):
+                    row[k] = v
+                else:
+                    try:
+                        row[k] = float(v)
+                    except ValueError:
+                        row[k] = v
+            rows.append(row)
+    return rows
+
+
+def merge_rows(old, new):
+    """``old`` rows without those of the variants in ``new``, then ``new``, in
+    the order the variants first appear."""
+    replaced = {r["variant"] for r in new}
+    kept = [r for r in old if r["variant"] not in replaced]
+    order = list(dict.fromkeys([r["variant"] for r in kept] + [r["variant"] for r in new]))
+    merged = kept + new
+    return sorted(merged, key=lambda r: order.index(r["variant"]))
+
+
 def write_csv(rows, path, scene_name):
     with open(path, "w", newline="") as fh:
         w = csv.writer(fh)
@@ -487,11 +509,20 @@ def main(argv=None):
     ap.add_argument("--reuse", action="store_true",
                     help="skip runs whose output file already has a /summary")
     ap.add_argument("--timeout", type=float, default=3600.0, help="seconds per run")
+    ap.add_argument("--merge", metavar="CSV",
+                    help="run only the named variants and merge their rows into this table")
     args = ap.parse_args(argv)
     try:
         variants = parse_variants(args.variant)
     except ValueError as err:
         ap.error(str(err))
+    if args.merge:
+        if not Path(args.merge).is_file():
+            ap.error(f"--merge {args.merge}: no such file")
+        if not args.variant:
+            ap.error("--merge: name the variants to run with --variant")
+        if "paper" not in [v.partition("=")[0] for v in args.variant]:
+            variants.pop("paper")
     ladders = {}
     for spec in args.dx_for:
         name, _, values = spec.partition("=")
@@ -506,6 +537,8 @@ def main(argv=None):
     out_dir = Path(args.out or f"study_{args.scene}")
     rows = study(args.scene, args.dx, variants, args.sets, args.ranks, out_dir, args.reuse,
                  args.timeout, log=lambda m: print(m, flush=True), ladders=ladders)
+    if args.merge:
+        rows = merge_rows(read_csv(args.merge), rows)
     csv_path, png_path = out_dir / f"{args.scene}.csv", out_dir / f"{args.scene}.png"
     write_csv(rows, csv_path, args.scene)
     plot(rows, png_path, args.scene)

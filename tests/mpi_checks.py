@@ -51,7 +51,7 @@ def halo_exact(out):
     for name in f.FIELDS:
         assert np.array_equal(getattr(f, name)[n:], before[name]), name
     # refreshing puts the owners' new values in
-    sim.domain.refresh(f)
+    sim.exchange.refresh(f)
     owned = COMM.allgather({int(i): p.copy() for i, p in zip(f.ids[:n], f.pos[:n])})
     table = {k: v for d in owned for k, v in d.items()}
     for k in range(n, len(f)):
@@ -61,10 +61,10 @@ def halo_exact(out):
 def empty_rank(out):
     """All particles on rank 0, none on rank 1: the run neither hangs nor crashes."""
     sim = dam_break(out, "time.end=0.01", "output.interval=0.005", "parallel.rebalance=1e9")
-    dec = sim.domain.dec
+    dec = sim.exchange.dec
     dec.edges = np.array([-np.inf, 1e3, np.inf])   # rank 1 owns the air beyond x = 1000 m
-    sim.domain.layout_changed = True
-    sim.domain.walls_ready = False
+    sim.exchange.layout_changed = True
+    sim.exchange.walls_ready = False
     sim._rebuild()
     if COMM.Get_rank() == 1:
         assert sim.fluid.n_owned == 0 and sim.walls.n_owned == 0
@@ -82,7 +82,7 @@ def failing_rank(out):
 def rebuild_decision(out):
     """The largest displacement on one rank, the largest speed on the other: the
     rebuild decision must combine them as a serial run would."""
-    from parsph.parallel.domain import Domain
+    from parsph.parallel.exchange import Exchange
     from parsph.particles import FLUID, ParticleSet
     rank = COMM.Get_rank()
     pos = np.array([[0.1 + rank, 0.0]])
@@ -90,7 +90,7 @@ def rebuild_decision(out):
                         np.array([FLUID]))
     walls = ParticleSet(np.zeros((0, 2)), np.zeros((0, 2)), np.ones(0), np.ones(0),
                         np.zeros(0, dtype=np.int64), np.zeros(0, dtype=np.int8))
-    dom = Domain(COMM, fluid_halo=0.01, wall_halo=0.01, skin=0.004, rebalance_threshold=0.1,
+    dom = Exchange(COMM, fluid_halo=0.01, wall_halo=0.01, skin=0.004, rebalance_threshold=0.1,
                  log=lambda *a: None)
     dom.dec.edges = np.array([-np.inf, 0.6, np.inf])
     dom.rebuild(fluid, walls, walls_move=False)

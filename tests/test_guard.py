@@ -184,18 +184,22 @@ def test_fixed_step_reports_how_close_the_flow_took_it_to_the_limit(tmp_path):
 def _guard_for(boundary):
     from parsph.config import load_case
     from parsph.guard import Guard
-    from parsph.scene import resolve_parameters
+    from parsph.scene import build_scene
     case = load_case(DAM, ["particles.dx=0.02", f"boundary.method={boundary}"])
-    par = resolve_parameters(case)
-    return Guard(case, par, 1e-4, []), par
+    scene = build_scene(case)
+    par = scene.par
+    return Guard(case.guard, par, 1e-4, scene.lines, scene.method.crossing_depth(par),
+                 scene.method.crossing_text(par)), par
 
 
 @pytest.mark.parametrize("boundary,depth,crossed", [
     ("lennard_jones", 0.001, True), ("lennard_jones", -0.001, False),
-    ("dummy", 0.004, False), ("dummy", 0.011, True)])
+    ("dummy", 0.004, False), ("dummy", 0.011, True),
+    ("dynamic", 0.004, False), ("dynamic", 0.011, True)])
 def test_wall_crossing_depth(boundary, depth, crossed):
-    # Lennard-Jones particles sit on the wall line; the first dummy layer sits
-    # half a spacing (0.01 m here) behind it, and fluid may touch the line
+    # Lennard-Jones particles sit on the wall line; the first layer of dummy or
+    # dynamic walls sits half a spacing (0.01 m here) behind it, and fluid may
+    # touch the line
     from parsph.particles import ParticleSet
     guard, par = _guard_for(boundary)
     pos = np.array([[0.5, 0.1], [0.8, -depth]])

@@ -3,38 +3,24 @@
 import os
 import re
 import shutil
-import signal
-import subprocess
-import sys
 
 import h5py
 import numpy as np
 import pytest
 
 from conftest import CASES, ROOT, run_cli
+from parsph import launch
 from parsph.io import read_snapshot, snapshot_names
 
 pytestmark = [pytest.mark.mpi,
               pytest.mark.skipif(shutil.which("mpirun") is None, reason="no mpirun")]
 
-MPI_ENV = {"OMPI_ALLOW_RUN_AS_ROOT": "1", "OMPI_ALLOW_RUN_AS_ROOT_CONFIRM": "1",
-           "OMPI_MCA_rmaps_base_oversubscribe": "1", "NUMBA_NUM_THREADS": "1"}
-
-
 def mpirun(*args, n=2, timeout=600):
     """``mpirun -n N python ARGS`` with a timeout that kills the whole job."""
-    env = dict(os.environ, **MPI_ENV)
-    cmd = ["mpirun", "-n", str(n), "--oversubscribe", "-x", "NUMBA_NUM_THREADS",
-           sys.executable, *map(str, args)]
-    proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
-                            env=env, start_new_session=True)
-    try:
-        out, err = proc.communicate(timeout=timeout)
-    except subprocess.TimeoutExpired:
-        os.killpg(proc.pid, signal.SIGKILL)
-        proc.communicate()
-        pytest.fail(f"mpirun did not finish within {timeout} s: {' '.join(cmd)}")
-    return subprocess.CompletedProcess(cmd, proc.returncode, out, err)
+    result = launch.run(args, ranks=n, timeout=timeout, env=dict(os.environ, NUMBA_NUM_THREADS="1"))
+    if result.returncode is None:
+        pytest.fail(f"mpirun did not finish within {timeout} s: {' '.join(result.args)}")
+    return result
 
 
 def assert_identical(serial, parallel):
@@ -44,7 +30,9 @@ def assert_identical(serial, parallel):
         a, b = read_snapshot(serial, name), read_snapshot(parallel, name)
         assert a["time"] == b["time"] and a["step"] == b["step"]
         for key in ("id", "position", "velocity", "density", "pressure", "mass", "kind"):
-            assert np.array_equal(a[key], b[key]), f"{name}/{key} differs"
+            # bytes, not values: -0.0 and 0.0 differ
+            assert a[key].dtype == b[key].dtype and a[key].tobytes() == b[key].tobytes(), \
+                f"{name}/{key} differs"
 
 
 def run_both(tmp_path, case, *overrides):
@@ -80,6 +68,25 @@ def test_dam_break_bitwise_and_migration(tmp_path):
 def test_still_water_dummy_walls_bitwise(tmp_path):
     serial, parallel, _ = run_both(tmp_path, CASES / "still_water.yaml", "particles.dx=0.02",
                                    "time.end=0.1", "output.interval=0.05")
+    assert_identical(serial, parallel)
+
+
+def test_dynamic_walls_bitwise(tmp_path):
+    # the wall densities follow the continuity equation on every rank, halo
+    # copies included: they must agree with their owners to the bit
+    serial, parallel, r = run_both(tmp_path, CASES / "dam_break.yaml", "particles.dx=0.01",
+                                   "time.end=0.2", "output.interval=0.05",
+                                   "boundary.method=dynamic")
+    assert_identical(serial, parallel)
+    assert "rebalanced slabs" in r.stdout
+
+
+def test_moving_dummy_walls_bitwise(tmp_path):
+    # the walls' acceleration travels with them through migration and halos
+    # (a per-rank buffer once lost it when the halo changed size)
+    serial, parallel, _ = run_both(tmp_path, CASES / "sloshing.yaml", "particles.dx=0.02",
+                                   "time.end=0.15", "output.interval=0.05",
+                                   "boundary.method=dummy")
     assert_identical(serial, parallel)
 
 

@@ -3,7 +3,7 @@
 import numpy as np
 import pytest
 
-from parsph.integrate import VerletList
+from parsph.neighbour_lists import VerletList
 from parsph.kernels.cells import neighbours_bruteforce
 from parsph.particles import FLUID, ParticleSet
 
@@ -74,11 +74,11 @@ def test_wall_list_and_table_growth():
 
 def test_rebuild_due_at_half_the_skin():
     from mpi4py import MPI
-    from parsph.parallel.domain import Domain
+    from parsph.parallel.exchange import Exchange
     pos = np.random.default_rng(1).uniform(0, 0.1, size=(200, 2))
     ps = particle_set(pos)
     walls = particle_set(np.zeros((0, 2)), first_id=200)
-    dom = Domain(MPI.COMM_WORLD, fluid_halo=0.03, wall_halo=0.03, skin=0.004,
+    dom = Exchange(MPI.COMM_WORLD, fluid_halo=0.03, wall_halo=0.03, skin=0.004,
                  rebalance_threshold=0.1, log=lambda *a: None)
     dom.distribute(ps, walls)
     assert dom.rebuild_due(ps, 1e-4)          # nothing built yet

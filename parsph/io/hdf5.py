@@ -4,7 +4,11 @@ Layout::
 
     /                      attrs: parsph_version, case (resolved YAML), case_name
     /parameters            attrs: derived numbers (h, c0, r0, D, ...)
-    /snapshots/NNNNNN      attrs: time, step, and the budgets at that time
+    /walls                 attrs: the wall lines as set up: start (W, 2), end (W, 2),
+                           normal (W, 2) into the water, name (W), motion (W) (-1:
+                           fixed), crossing_depth (m behind a line that is through it)
+    /snapshots/NNNNNN      attrs: time, step, and the budgets at that time;
+                           wall_shift (W, 2), the walls' displacement, when walls move
         position (N, 2)  velocity (N, 2)  density (N)  pressure (N)
         mass (N)         kind (N) int8    id (N) int64
     /summary               attrs: written once the run has ended (or was
@@ -38,7 +42,8 @@ def parallel_hdf5_available() -> bool:
 class SnapshotWriter:
     """Writes the run's file; every rank of ``comm`` calls every method."""
 
-    def __init__(self, path, comm, case_yaml: str, case_name: str, parameters: dict):
+    def __init__(self, path, comm, case_yaml: str, case_name: str, parameters: dict,
+                 walls: dict = None):
         self.path = str(path)
         self.comm = comm
         self.collective = parallel_hdf5_available()
@@ -51,6 +56,9 @@ class SnapshotWriter:
                 f.attrs["ranks"] = comm.Get_size()
                 grp = f.create_group("parameters")
                 for k, v in parameters.items():
+                    grp.attrs[k] = v
+                grp = f.create_group("walls")
+                for k, v in (walls or {}).items():
                     grp.attrs[k] = v
                 f.create_group("snapshots")
 

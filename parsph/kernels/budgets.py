@@ -34,3 +34,13 @@ def count_outside(pos, n, x0, x1, y0, y1):
         if not (x >= x0 and x <= x1 and y >= y0 and y <= y1):
             k += 1
     return k
+
+
+@jit
+def elastic_sum(n, rho, mass, eos):
+    """sum over ``[0, n)`` of m e(rho), the stored compression energy (J) of the
+    Tait law (``eos``: :class:`parsph.kernels.records.Tait`)."""
+    total = 0.0
+    for i in range(n):
+        total += mass[i] * elastic_energy(rho[i], eos.rho0, eos.c0, eos.gamma)
+    return total

@@ -33,42 +33,51 @@ import math
 
 from . import jit_parallel, prange
 from .eos import power
-from .rates import P_RHO2, RHO, SOUND, VX, VY, X, Y
-from .smoothing import SUPPORT, gradient_factor, kernel_value, normalisation_2d
+from .smoothing import kernel_value
+from .state import MASS, P_RHO2, RHO, SOUND, X, Y
 
 
 @jit_parallel
-def wall_pressure(n_walls, wall_pos, wall_acc, wall_faces_down, state, pressure, count, table,
-                  h, kernel, rho0, c0, gamma, gx, gy, wet_tolerance, wall_p, wall_rho,
-                  wall_p_over_rho2):
-    """Fill the pressure, density and P / rho^2 of the wall particles from the
-    listed fluid neighbours (``count, table``: walls -> fluid; ``state`` their
-    packed rows); ``wall_acc`` is each wall particle's prescribed acceleration."""
-    radius2 = (SUPPORT * h) ** 2
-    b = rho0 * c0 * c0 / gamma
-    inv_gamma = 1.0 / gamma
+def wall_state(n_walls, walls, wall_acc, faces_down, fluid, fluid_pressure, count, table,
+               kern, eos, flow, dummy, wall_p):
+    """Fill the MASS, RHO, P_RHO2 and SOUND columns of the wall rows ``walls``
+    (X to VY already set) and the wall pressure ``wall_p`` from the listed fluid
+    neighbours (``count, table``: walls -> fluid; ``fluid`` their packed rows,
+    ``fluid_pressure`` their pressures); ``wall_acc`` is each wall particle's
+    prescribed acceleration, ``faces_down`` marks ceilings. A wall particle's
+    sound speed is taken as c0; its mass is rho_w V_w (``dummy.volume``)."""
+    radius2 = kern.support * kern.support
+    h = kern.h
+    kind = kern.kind
+    rho0 = eos.rho0
+    b = eos.b
+    inv_gamma = 1.0 / eos.gamma
+    gx = flow.gx
+    gy = flow.gy
     g = math.sqrt(gx * gx + gy * gy)
     upx = -gx / g if g > 0.0 else 0.0
     upy = -gy / g if g > 0.0 else 0.0
+    wet_tolerance = dummy.wet_tolerance
     for w in prange(n_walls):
-        xw = wall_pos[w, 0]
-        yw = wall_pos[w, 1]
-        wet = g == 0.0 or wall_faces_down[w]
+        xw = walls[w, X]
+        yw = walls[w, Y]
+        walls[w, SOUND] = eos.c0
+        wet = g == 0.0 or faces_down[w]
         sum_w = 0.0
         sum_p = 0.0
         sum_rx = 0.0
         sum_ry = 0.0
         for a in range(count[w]):
             f = table[w, a]
-            dx = xw - state[f, X]
-            dy = yw - state[f, Y]
+            dx = xw - fluid[f, X]
+            dy = yw - fluid[f, Y]
             r2 = dx * dx + dy * dy
             if r2 >= radius2:
                 continue
-            wgt = kernel_value(math.sqrt(r2), h, kernel)
+            wgt = kernel_value(math.sqrt(r2), h, kind)
             sum_w += wgt
-            sum_p += pressure[f] * wgt
-            rho_f = state[f, RHO]
+            sum_p += fluid_pressure[f] * wgt
+            rho_f = fluid[f, RHO]
             sum_rx += rho_f * dx * wgt
             sum_ry += rho_f * dy * wgt
             # (r_f - r_w) . up >= -tolerance: this neighbour is not below the wall particle
@@ -76,8 +85,9 @@ def wall_pressure(n_walls, wall_pos, wall_acc, wall_faces_down, state, pressure,
                 wet = True
         if not wet:
             wall_p[w] = 0.0
-            wall_rho[w] = 0.0
-            wall_p_over_rho2[w] = 0.0
+            walls[w, RHO] = 0.0
+            walls[w, MASS] = 0.0
+            walls[w, P_RHO2] = 0.0
             continue
         p = 0.0
         if sum_w > 0.0:
@@ -85,59 +95,6 @@ def wall_pressure(n_walls, wall_pos, wall_acc, wall_faces_down, state, pressure,
         p = max(p, 0.0)
         r = rho0 * power(1.0 + p / b, inv_gamma)
         wall_p[w] = p
-        wall_rho[w] = r
-        wall_p_over_rho2[w] = p / (r * r)
-
-
-@jit_parallel
-def wall_rates(n_owned, state, wall_pos, wall_vel,
-               wall_rho, wall_p_over_rho2, wall_volume, count, table, h, kernel, alpha, beta,
-               with_viscosity, c0, drho_dt, acc, mu_max):
-    """Add the wall particles' share of the continuity and momentum sums
-    (same terms as :func:`parsph.kernels.rates.fluid_rates`, with m_w = rho_w V_w
-    and the wall's sound speed taken as c0) to the owned fluid particles."""
-    radius2 = (SUPPORT * h) ** 2
-    eta2 = 0.01 * h * h
-    inv_h = 1.0 / h
-    grad_norm = normalisation_2d(h, kernel) * inv_h * inv_h
-    for i in prange(n_owned):
-        if count[i] == 0:
-            continue
-        xi = state[i, X]
-        yi = state[i, Y]
-        uxi = state[i, VX]
-        uyi = state[i, VY]
-        rhoi = state[i, RHO]
-        # no tension across a wall: a fluid particle below zero pressure would
-        # otherwise be drawn into the wall by its own P / rho^2
-        pi_term = max(state[i, P_RHO2], 0.0)
-        ci = state[i, SOUND]
-        sum_rho = 0.0
-        ax = 0.0
-        ay = 0.0
-        mu_i = mu_max[i]
-        for a in range(count[i]):
-            w = table[i, a]
-            dx = xi - wall_pos[w, 0]
-            dy = yi - wall_pos[w, 1]
-            r2 = dx * dx + dy * dy
-            if r2 >= radius2 or r2 == 0.0:
-                continue
-            f = gradient_factor(math.sqrt(r2), inv_h, grad_norm, kernel)
-            dux = uxi - wall_vel[w, 0]
-            duy = uyi - wall_vel[w, 1]
-            vdotr = dux * dx + duy * dy
-            mw = wall_rho[w] * wall_volume
-            sum_rho += mw * f * vdotr
-            coef = pi_term + wall_p_over_rho2[w]
-            mu = h * vdotr / (r2 + eta2)
-            if abs(mu) > mu_i:
-                mu_i = abs(mu)
-            if with_viscosity and vdotr < 0.0:
-                coef += 2.0 * (-alpha * 0.5 * (ci + c0) * mu + beta * mu * mu) / (rhoi + wall_rho[w])
-            ax -= mw * coef * f * dx
-            ay -= mw * coef * f * dy
-        drho_dt[i] += sum_rho
-        acc[i, 0] += ax
-        acc[i, 1] += ay
-        mu_max[i] = mu_i
+        walls[w, RHO] = r
+        walls[w, MASS] = r * dummy.volume
+        walls[w, P_RHO2] = p / (r * r)

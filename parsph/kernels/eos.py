@@ -28,25 +28,13 @@ def power(x, e):
 
 
 @jit_parallel
-def pack_state(n, pos, vel, mass, rho, rho0, c0, gamma, state, pressure):
-    """Fill the packed state rows (x, y, vx, vy, m, rho, P / rho^2, c) of
-    ``[0, n)`` (see :mod:`parsph.kernels.rates`) and ``pressure``, from the Tait law."""
-    b = tait_b(rho0, c0, gamma)
-    half = 0.5 * (gamma - 1.0)
-    inv_rho0 = 1.0 / rho0
+def tait_pressure(n, rho, eos, pressure):
+    """P = B ((rho / rho0)^gamma - 1) of ``rho[:n]`` into ``pressure`` (the same
+    arithmetic as :func:`parsph.kernels.state.pack_fluid`, so the same bits);
+    ``eos`` is a :class:`parsph.kernels.records.Tait`."""
+    inv_rho0 = 1.0 / eos.rho0
     for i in prange(n):
-        r = rho[i]
-        ratio = r * inv_rho0
-        p = b * (power(ratio, gamma) - 1.0)
-        pressure[i] = p
-        state[i, 0] = pos[i, 0]
-        state[i, 1] = pos[i, 1]
-        state[i, 2] = vel[i, 0]
-        state[i, 3] = vel[i, 1]
-        state[i, 4] = mass[i]
-        state[i, 5] = r
-        state[i, 6] = p / (r * r)
-        state[i, 7] = c0 * power(ratio, half)
+        pressure[i] = eos.b * (power(rho[i] * inv_rho0, eos.gamma) - 1.0)
 
 
 @jit

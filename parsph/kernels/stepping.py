@@ -14,21 +14,22 @@ which is second order in time. The stage sequencing lives in
 import math
 
 from . import jit, jit_parallel, prange
+from .state import SOUND
 
 
 @jit_parallel
-def predict(n_owned, half_dt, pos0, vel0, rho0, acc, drho_dt, pos, vel, rho):
-    """Half step from the state at t^n with the rates at t^n."""
+def predict(n_owned, half_dt, pos0, vel0, rho_start, acc, drho_dt, pos, vel, rho):
+    """Half step from the state at t^n (``pos0, vel0, rho_start``) with the rates at t^n."""
     for i in prange(n_owned):
         pos[i, 0] = pos0[i, 0] + half_dt * vel0[i, 0]
         pos[i, 1] = pos0[i, 1] + half_dt * vel0[i, 1]
         vel[i, 0] = vel0[i, 0] + half_dt * acc[i, 0]
         vel[i, 1] = vel0[i, 1] + half_dt * acc[i, 1]
-        rho[i] = rho0[i] + half_dt * drho_dt[i]
+        rho[i] = rho_start[i] + half_dt * drho_dt[i]
 
 
 @jit_parallel
-def correct(n_owned, dt, pos0, vel0, rho0, acc, drho_dt, pos, vel, rho):
+def correct(n_owned, dt, pos0, vel0, rho_start, acc, drho_dt, pos, vel, rho):
     """Full step from t^n with the rates at the half step:
     v^(n+1) = v^n + dt a^(n+1/2), r^(n+1) = r^n + dt (v^n + dt/2 a^(n+1/2))."""
     half_dt = 0.5 * dt
@@ -39,18 +40,18 @@ def correct(n_owned, dt, pos0, vel0, rho0, acc, drho_dt, pos, vel, rho):
         pos[i, 1] = pos0[i, 1] + dt * vhy
         vel[i, 0] = vel0[i, 0] + dt * acc[i, 0]
         vel[i, 1] = vel0[i, 1] + dt * acc[i, 1]
-        rho[i] = rho0[i] + dt * drho_dt[i]
+        rho[i] = rho_start[i] + dt * drho_dt[i]
 
 
 @jit
 def stable_dt(n_owned, h, acc, state, mu_max, cfl, force_factor):
     """min over owned i of cfl h / (c_i + mu_max_i) and force_factor sqrt(h / |a_i|);
-    c_i is the last column of the packed ``state``. Returns ``(dt, i)``, i the
+    c_i is the SOUND column of the packed ``state``. Returns ``(dt, i)``, i the
     first particle that sets it (-1 when there is none)."""
     dt = math.inf
     which = -1
     for i in range(n_owned):
-        dt_cv = cfl * h / (state[i, 7] + mu_max[i])
+        dt_cv = cfl * h / (state[i, SOUND] + mu_max[i])
         if dt_cv < dt:
             dt = dt_cv
             which = i
@@ -61,3 +62,12 @@ def stable_dt(n_owned, h, acc, state, mu_max, cfl, force_factor):
                 dt = dt_f
                 which = i
     return dt, which
+
+
+@jit_parallel
+def advance_density(n, step, rho_start, drho_dt, floor, rho):
+    """rho = max(rho_start + step drho_dt, floor) for ``[0, n)``: the density of
+    wall particles that follow the continuity equation (dynamic walls), in the
+    predictor (step dt/2) and the corrector (step dt)."""
+    for i in prange(n):
+        rho[i] = max(rho_start[i] + step * drho_dt[i], floor)

@@ -4,7 +4,8 @@
 - :mod:`.migrate`: owned particles that left their slab move to their owner;
 - :mod:`.halo`: read-only copies of the neighbours' particles near the slab
   edges, built at each neighbour-list rebuild and refreshed in between;
-- :mod:`.domain`: when to do which, for the time loop.
+- :mod:`.exchange`: when to do which, for the time loop;
+- :mod:`.reduce`: sums, minima and maxima over ranks.
 
 A serial run is a run on one rank: its neighbours are ``MPI.PROC_NULL``, so
 halo exchanges move nothing and migration finds nothing to move.

@@ -10,7 +10,8 @@ r pointing from b to i. Its potential, zero at r0, is
     U(r) = D [ ((r0 / r)^p1 - 1) / p1 - ((r0 / r)^p2 - 1) / p2 ].
 
 The wall particles near each fluid particle come from a Verlet list
-(:mod:`parsph.kernels.neighbours`) built with radius r0 plus a skin.
+(:mod:`parsph.kernels.neighbours`) built with radius r0 plus a skin; ``lj`` is
+a :class:`parsph.kernels.records.LennardJones` (D, r0, p1, p2).
 """
 
 import math
@@ -22,9 +23,10 @@ from .eos import power
 
 
 @jit_parallel
-def wall_forces(n_owned, pos, wall_pos, count, table, strength, r0, p1, p2, acc):
+def wall_forces(n_owned, pos, wall_pos, count, table, lj, acc):
     """Add the Lennard-Jones force of every listed wall particle within ``r0``
-    to ``acc[:n_owned]`` (``strength`` is D). Writes owned fluid entries only."""
+    to ``acc[:n_owned]``. Writes owned fluid entries only."""
+    strength, r0, p1, p2 = lj.strength, lj.r0, lj.p1, lj.p2
     r02 = r0 * r0
     for i in prange(n_owned):
         if count[i] == 0:
@@ -49,9 +51,10 @@ def wall_forces(n_owned, pos, wall_pos, count, table, strength, r0, p1, p2, acc)
 
 
 @jit
-def wall_potential(n_owned, pos, wall_pos, count, table, strength, r0, p1, p2):
+def wall_potential(n_owned, pos, wall_pos, count, table, lj):
     """Lennard-Jones potential energy per unit mass of each owned fluid
     particle, summed over the listed wall particles within ``r0``."""
+    strength, r0, p1, p2 = lj.strength, lj.r0, lj.p1, lj.p2
     r02 = r0 * r0
     out = np.zeros(n_owned)
     for i in range(n_owned):

@@ -24,7 +24,10 @@ from .halo import Halo
 from .migrate import migrate
 
 
-class Domain:
+class Exchange:
+    """Decides, for the whole run, when to rebalance the slabs, migrate particles
+    and rebuild the halos and lists, and does it; refreshes the halo in between."""
+
     def __init__(self, comm, fluid_halo: float, wall_halo: float, skin: float,
                  rebalance_threshold: float, log):
         from mpi4py import MPI

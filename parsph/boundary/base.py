@@ -1,0 +1,148 @@
+"""The interface every boundary method implements.
+
+Set-up (class methods, called once from the scene, before the run):
+``wall_points`` (where the wall particles go), ``wall_mass``,
+``initial_wall_density``, ``halo_widths`` (how far from a slab edge the fluid
+and the walls must be copied to the neighbour rank), ``crossing_depth`` (how
+far behind a wall line a fluid particle is through the wall, for the guard).
+
+During the run (an instance per run, holding its neighbour lists and
+buffers): ``rebuild_lists``, ``add_rates`` (after the fluid-fluid sums, it adds
+the walls' share to the rates of the owned fluid), ``energy`` (its share of
+the energy budget), ``wall_fields`` (density and pressure written for the
+owned wall particles), and, for methods with a state of their own that the
+predictor-corrector advances, ``start_step``, ``predict``, ``correct`` and
+``undo``.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from ..neighbour_lists import VerletList
+from ..particles import ParticleSet
+
+
+class BoundaryMethod:
+    #: :class:`parsph.boundary.catalogue.MethodInfo` of the method
+    info = None
+    #: the walls' motion must also set their acceleration (``walls.acc``)
+    uses_wall_acceleration = False
+
+    # ------------------------------------------------------------------ set-up
+    @classmethod
+    def wall_points(cls, lines, par) -> list:
+        """Per wall of ``lines``: (points (P, 2), inward normals (P, 2))."""
+        raise NotImplementedError
+
+    @classmethod
+    def wall_mass(cls, par) -> float:
+        return 0.0
+
+    @classmethod
+    def initial_wall_density(cls, pos: np.ndarray, par, surface) -> np.ndarray:
+        return np.full(len(pos), par.rho0)
+
+    @classmethod
+    def halo_widths(cls, par, skin: float):
+        """(fluid halo width, wall halo width), m."""
+        raise NotImplementedError
+
+    @classmethod
+    def crossing_depth(cls, par) -> float:
+        return 0.0
+
+    @classmethod
+    def crossing_text(cls, par) -> str:
+        return "behind the wall line"
+
+    # ------------------------------------------------------------------ run
+    def __init__(self, par, walls: ParticleSet, skin: float, origin):
+        self.par = par
+        self.walls = walls
+        self.skin = skin
+        self.origin = origin
+
+    def rebuild_lists(self, fluid: ParticleSet) -> None:
+        raise NotImplementedError
+
+    def add_rates(self, fluid: ParticleSet, ev) -> None:
+        """Add the walls' share to ``ev.drho_dt``, ``ev.acc`` and ``ev.mu_max`` of
+        the owned fluid (``ev``: :class:`parsph.evaluate.RateEvaluator`, whose
+        ``state`` and ``pressure`` hold the fluid rows of this evaluation)."""
+        raise NotImplementedError
+
+    def energy(self, fluid: ParticleSet) -> float:
+        """This rank's share of the walls' energy, J."""
+        return 0.0
+
+    def wall_fields(self):
+        """(density, pressure) of the owned wall particles, for the snapshots."""
+        nw = self.walls.n_owned
+        return self.walls.rho[:nw], np.zeros(nw)
+
+    # ------------------------------------------------------------------ own state
+    def start_step(self) -> None:
+        pass
+
+    def predict(self, half_dt: float) -> None:
+        pass
+
+    def correct(self, dt: float) -> None:
+        pass
+
+    def undo(self) -> None:
+        pass
+
+
+class LayeredWalls(BoundaryMethod):
+    """Walls of several layers of particles that take part in the SPH sums
+    (dummy and dynamic walls): the layers, their mass, the halo and the lists
+    they share."""
+
+    @classmethod
+    def wall_points(cls, lines, par) -> list:
+        from ..scene import layer_points
+        return [layer_points(lines, k, par.wall_spacing, par.wall_layers)
+                for k in range(len(lines))]
+
+    @classmethod
+    def wall_mass(cls, par) -> float:
+        return par.rho0 * par.wall_spacing ** 2
+
+    @classmethod
+    def halo_widths(cls, par, skin: float):
+        # the wall particles in the halo need all the fluid within 2h of themselves
+        return par.support + skin + par.support, par.support + skin
+
+    @classmethod
+    def crossing_depth(cls, par) -> float:
+        # the first layer sits half a spacing behind the line; fluid may touch the line
+        return 0.5 * par.wall_spacing
+
+    @classmethod
+    def crossing_text(cls, par) -> str:
+        return (f"beyond the first layer of wall particles, {cls.crossing_depth(par):.3g} m "
+                f"behind the line")
+
+    def __init__(self, par, walls, skin, origin):
+        super().__init__(par, walls, skin, origin)
+        # wall cells as large as the fluid's
+        self.fluid_to_walls = VerletList(par.support, skin, False, origin, par.support + skin)
+        self.walls_to_fluid = VerletList(par.support, skin, False, origin, par.support + skin)
+        self.wall_state = np.empty((0, 8))
+
+    def rebuild_lists(self, fluid: ParticleSet) -> None:
+        self.fluid_to_walls.build(fluid, self.walls)
+        # every wall entry, halo copies included, gets its values from the fluid
+        self.walls_to_fluid.build(self.walls, fluid, n_query=len(self.walls))
+        self.resize(len(self.walls))
+
+    def resize(self, n_walls: int) -> None:
+        """Size the per-wall buffers for ``n_walls`` entries (after a rebuild)."""
+        from ..kernels.state import WIDTH
+        from ..kernels.state import RHO
+        if self.wall_state.shape[0] != n_walls:
+            # walls at rest density until the first evaluation fills them
+            self.wall_state = np.zeros((n_walls, WIDTH))
+            self.wall_state[:, RHO] = self.par.rho0

@@ -1,0 +1,58 @@
+"""Dummy-particle walls (Adami, Hu & Adams 2012, J. Comput. Phys. 231, 7057).
+
+Layers of wall particles fill the kernel support behind each wall and take
+part in the SPH sums with a pressure extrapolated from the fluid around them
+(:mod:`parsph.kernels.dummy`, which also says why a negative wall pressure is
+clipped, why the fluid's own tension does not enter the wall terms, and when a
+wall particle above the water line is dry). The wall's prescribed velocity
+enters the continuity and viscosity terms, its acceleration the pressure.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from ..kernels import dummy as kernels
+from ..kernels.pairs import WALL_PAIRS, pair_rates
+from ..kernels.records import DummyWall
+from ..kernels.state import RHO
+from .base import LayeredWalls
+from .catalogue import METHODS
+
+
+class DummyWalls(LayeredWalls):
+    info = METHODS["dummy"]
+    uses_wall_acceleration = True
+
+    def __init__(self, par, walls, skin, origin):
+        super().__init__(par, walls, skin, origin)
+        self.constants = DummyWall(par.wall_spacing ** 2, 0.5 * par.wall_spacing)
+        self.wall_p = np.zeros(0)
+        self.faces_down = np.zeros(0, dtype=np.bool_)
+
+    def resize(self, n_walls: int) -> None:
+        super().resize(n_walls)
+        if len(self.wall_p) != n_walls:
+            self.wall_p = np.zeros(n_walls)
+        # normals point into the water; a wall facing down is a ceiling
+        self.faces_down = self.walls.normal[:, 1] < -0.5
+
+    def add_rates(self, fluid, ev) -> None:
+        walls, rows = self.walls, self.wall_state
+        rows[:, 0:2] = walls.pos
+        rows[:, 2:4] = walls.vel
+        near = self.walls_to_fluid
+        kernels.wall_state(len(walls), rows, walls.acc, self.faces_down, ev.state, ev.pressure,
+                           near.count, near.table, ev.kern, ev.eos, ev.flow, self.constants,
+                           self.wall_p)
+        near = self.fluid_to_walls
+        pair_rates(fluid.n_owned, ev.state, rows, near.count, near.table, ev.kern, ev.visc,
+                   ev.flow, WALL_PAIRS, True, ev.drho_dt, ev.acc, ev.mu_max)
+
+    def wall_fields(self):
+        """As in the last evaluation of the rates (the half step)."""
+        nw = self.walls.n_owned
+        return self.wall_state[:nw, RHO], self.wall_p[:nw]
+
+
+METHOD = DummyWalls

@@ -1,0 +1,107 @@
+"""Dynamic walls: the dynamic boundary condition of Crespo, Gomez-Gesteira &
+Dalrymple (2007, CMC 5, 173), the default boundary of DualSPHysics.
+
+Layers of wall particles, placed like dummy walls, obey the continuity
+equation and the equation of state of the fluid, but not its momentum
+equation: they stay where the wall (or its motion) has them. A wall
+particle's density grows as fluid approaches,
+
+    d rho_w / dt = sum_f m_f (v_w - v_f) . grad_w W_wf,
+
+over its fluid neighbours, and the pressure it then exerts through the same
+pair terms as a fluid particle (:mod:`parsph.kernels.pairs`) holds the water
+back. The wall density is advanced by the same predictor-corrector as the
+fluid's and kept at or above rho0, so a wall never pulls water (DualSPHysics
+does the same, "to prevent absorption of fluid particles by boundaries").
+Walls under water start at the hydrostatic density of the water above them,
+so still water starts in balance. Every rank advances all its wall entries,
+halo copies included, from the fluid it holds (which reaches 2h past them):
+the copies that act on owned fluid then agree bit for bit with their owners.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from ..kernels import budgets, eos, stepping
+from ..kernels.pairs import WALL_PAIRS, pair_rates
+from ..kernels.state import pack_fluid
+from .base import LayeredWalls
+from .catalogue import METHODS
+
+
+class DynamicWalls(LayeredWalls):
+    info = METHODS["dynamic"]
+
+    @classmethod
+    def initial_wall_density(cls, pos, par, surface) -> np.ndarray:
+        from ..scene import hydrostatic_density
+        if len(pos) == 0:
+            return np.zeros(0)
+        top = surface(pos[:, 0])
+        # walls above the water, or with no water over them, start at rest density
+        top = np.where(np.isfinite(top), np.maximum(top, pos[:, 1]), pos[:, 1])
+        return hydrostatic_density(pos, top, par)
+
+    def __init__(self, par, walls, skin, origin):
+        super().__init__(par, walls, skin, origin)
+        self.eos = par.tait()
+        self.wall_p = np.zeros(0)
+        self.drho_dt = np.zeros(0)
+        self.scratch_acc = np.zeros((0, 2))
+        self.scratch_mu = np.zeros(0)
+        self.rho_start = None
+
+    def resize(self, n_walls: int) -> None:
+        super().resize(n_walls)
+        if len(self.drho_dt) != n_walls:
+            self.wall_p = np.zeros(n_walls)
+            self.drho_dt = np.zeros(n_walls)
+            self.scratch_acc = np.zeros((n_walls, 2))
+            self.scratch_mu = np.zeros(n_walls)
+
+    def add_rates(self, fluid, ev) -> None:
+        walls, rows = self.walls, self.wall_state
+        n_walls = len(walls)
+        pack_fluid(n_walls, walls.pos, walls.vel, walls.mass, walls.rho, ev.eos, rows,
+                   self.wall_p)
+        # the walls' continuity equation, from their fluid neighbours (the
+        # momentum sums of this pass are not used: walls move as prescribed)
+        self.drho_dt[:] = 0.0
+        self.scratch_acc[:] = 0.0
+        self.scratch_mu[:] = 0.0
+        near = self.walls_to_fluid
+        pair_rates(n_walls, rows, ev.state, near.count, near.table, ev.kern, ev.visc, ev.flow,
+                   WALL_PAIRS, False, self.drho_dt, self.scratch_acc, self.scratch_mu)
+        near = self.fluid_to_walls
+        pair_rates(fluid.n_owned, ev.state, rows, near.count, near.table, ev.kern, ev.visc,
+                   ev.flow, WALL_PAIRS, False, ev.drho_dt, ev.acc, ev.mu_max)
+
+    def energy(self, fluid) -> float:
+        """Elastic energy stored in the owned wall particles' compression, J."""
+        w = self.walls
+        return float(budgets.elastic_sum(w.n_owned, w.rho, w.mass, self.eos))
+
+    def wall_fields(self):
+        nw = self.walls.n_owned
+        pressure = np.empty(nw)
+        eos.tait_pressure(nw, self.walls.rho, self.eos, pressure)
+        return self.walls.rho[:nw], pressure
+
+    # the wall density is advanced with the fluid's (predictor-corrector)
+    def start_step(self) -> None:
+        self.rho_start = self.walls.rho.copy()
+
+    def predict(self, half_dt: float) -> None:
+        stepping.advance_density(len(self.walls), half_dt, self.rho_start, self.drho_dt,
+                                 self.par.rho0, self.walls.rho)
+
+    def correct(self, dt: float) -> None:
+        stepping.advance_density(len(self.walls), dt, self.rho_start, self.drho_dt,
+                                 self.par.rho0, self.walls.rho)
+
+    def undo(self) -> None:
+        self.walls.rho[:] = self.rho_start
+
+
+METHOD = DynamicWalls

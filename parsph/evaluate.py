@@ -1,0 +1,80 @@
+"""One evaluation of the rates: d rho/dt and dv/dt of the owned fluid particles.
+
+In order: the fluid rows are packed (:func:`parsph.kernels.state.pack_fluid`,
+the Tait law), the fluid-fluid pair sums are taken
+(:func:`parsph.kernels.pairs.pair_rates`), then the boundary method adds the
+walls' share (:mod:`parsph.boundary`). The halo copies must be fresh.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from .kernels import eos
+from .kernels.pairs import FLUID_PAIRS, pair_rates
+from .kernels.state import WIDTH, pack_fluid
+from .neighbour_lists import VerletList
+from .particles import ParticleSet
+
+
+class RateEvaluator:
+    """Holds the fluid's neighbour list, the packed rows and the rates.
+
+    ``boundary`` is the run's boundary method (an instance), or None when the
+    scene has no walls at all (a rank may own none for a while; a scene without
+    walls never calls a wall kernel).
+    """
+
+    def __init__(self, par, boundary, skin: float, origin):
+        self.par = par
+        self.kern = par.smoothing()
+        self.eos = par.tait()
+        self.visc = par.viscosity()
+        self.flow = par.flow()
+        self.boundary = boundary
+        self.fluid_list = VerletList(par.support, skin, True, origin, par.support)
+        self.pressure = np.empty(0)
+        self.state = np.empty((0, WIDTH))
+        self.drho_dt = np.empty(0)
+        self.acc = np.empty((0, 2))
+        self.mu_max = np.empty(0)
+
+    def rebuild_lists(self, fluid: ParticleSet) -> None:
+        """Neighbour lists for the current arrays (after migration and halo build)."""
+        self.fluid_list.build(fluid, fluid)
+        if self.boundary is not None:
+            self.boundary.rebuild_lists(fluid)
+
+    def sort(self, fluid: ParticleSet) -> None:
+        """Put the owned particles in spatial order, so that neighbours sit close
+        together in memory (the pair loop then reads few cache lines per particle)."""
+        fluid.reorder_owned(self.fluid_list.spatial_order(fluid))
+
+    def _buffers(self, n_all: int, n_owned: int) -> None:
+        if len(self.pressure) != n_all:
+            self.pressure = np.empty(n_all)
+            self.state = np.empty((n_all, WIDTH))
+        if len(self.drho_dt) != n_owned:
+            self.drho_dt = np.empty(n_owned)
+            self.acc = np.empty((n_owned, 2))
+            self.mu_max = np.empty(n_owned)
+
+    def evaluate(self, fluid: ParticleSet) -> None:
+        """Fill ``drho_dt``, ``acc`` and ``mu_max`` of ``fluid``'s owned particles."""
+        n_all, n_owned = len(fluid), fluid.n_owned
+        self._buffers(n_all, n_owned)
+        pack_fluid(n_all, fluid.pos, fluid.vel, fluid.mass, fluid.rho, self.eos, self.state,
+                   self.pressure)
+        near = self.fluid_list
+        pair_rates(n_owned, self.state, self.state, near.count, near.table, self.kern,
+                   self.visc, self.flow, FLUID_PAIRS, False, self.drho_dt, self.acc,
+                   self.mu_max)
+        if self.boundary is not None:
+            self.boundary.add_rates(fluid, self)
+
+    def fluid_pressure(self, fluid: ParticleSet) -> np.ndarray:
+        """Tait pressure of the owned fluid now (the same bits as in the rows)."""
+        n = fluid.n_owned
+        out = np.empty(n)
+        eos.tait_pressure(n, fluid.rho, self.eos, out)
+        return out

@@ -1,0 +1,31 @@
+"""Constants the kernels share, grouped in a few records (named tuples, which
+numba passes by value): the smoothing kernel, the equation of state, the
+artificial viscosity and the flow's body force and density diffusion.
+
+Built once per run by :func:`parsph.scene.kernel_records` from the resolved
+parameters, so a kernel takes two or three records instead of a dozen scalars.
+"""
+
+from collections import namedtuple
+
+#: ``kind`` an id of :mod:`parsph.kernels.smoothing`; ``grad_norm`` = alpha_d / h^2,
+#: so that grad_i W_ij = grad_norm * g(q) (r_i - r_j); ``eta2`` = 0.01 h^2 (the
+#: singularity guard of mu_ij).
+Smoothing = namedtuple("Smoothing", "kind h inv_h grad_norm support eta2")
+
+#: Tait's law: P = b ((rho / rho0)^gamma - 1), b = rho0 c0^2 / gamma.
+Tait = namedtuple("Tait", "rho0 c0 gamma b")
+
+#: Monaghan's artificial viscosity; ``on`` is False when alpha = beta = 0.
+Viscosity = namedtuple("Viscosity", "alpha beta on")
+
+#: Body force (gx, gy) and the delta-SPH diffusion: ``diffusion`` = 2 delta h c0
+#: (0 = off), ``hydro`` = rho0 / c0^2 (the linearised hydrostatic density).
+Flow = namedtuple("Flow", "gx gy diffusion hydro")
+
+#: The seed paper's Lennard-Jones wall force: D, cut-off r0, exponents p1 > p2.
+LennardJones = namedtuple("LennardJones", "strength r0 p1 p2")
+
+#: Dummy walls: the volume V_w of a wall particle (m_w = rho_w V_w) and how far
+#: below a wall particle a fluid neighbour may be for the wall to count as wet.
+DummyWall = namedtuple("DummyWall", "volume wet_tolerance")

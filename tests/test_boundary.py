@@ -1,0 +1,114 @@
+"""Boundary methods: the registry and the seam, and the dynamic boundary
+condition (Crespo et al. 2007) against hydrostatics and walls that hold."""
+
+import re
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from conftest import CASES, ROOT, run_cli
+from parsph.analysis import penetrations
+from parsph.boundary import METHODS, method_class
+from parsph.config import BoundaryConfig, load_case
+from parsph.io import read_attrs, read_snapshot, snapshot_names
+from parsph.scene import build_scene
+
+
+def test_schema_offers_what_the_registry_has():
+    import dataclasses
+    field = {f.name: f for f in dataclasses.fields(BoundaryConfig)}["method"]
+    assert tuple(field.metadata["choices"]) == tuple(METHODS)
+    for name in METHODS:
+        assert method_class(name).info.name == name
+
+
+def test_no_module_outside_the_boundary_package_names_a_method():
+    # the seam: adding a method means adding a module, not editing the loop
+    names = "|".join(METHODS)
+    pattern = re.compile(rf"[\"']({names})[\"']")
+    package = ROOT / "parsph"
+    offenders = [str(p.relative_to(ROOT)) for p in package.rglob("*.py")
+                 if "boundary" not in p.relative_to(package).parts
+                 and pattern.search(p.read_text())]
+    assert offenders == []
+
+
+@pytest.mark.parametrize("method", list(METHODS))
+def test_every_method_builds_the_dam_break(method):
+    scene = build_scene(load_case(CASES / "dam_break.yaml",
+                                  ["particles.dx=0.02", f"boundary.method={method}"]))
+    walls = scene.walls
+    assert len(walls) > 0 and np.isfinite(walls.pos).all()
+    assert set(np.unique(walls.kind)) == {1}
+    fluid_halo, wall_halo = scene.method.halo_widths(scene.par, 0.3 * scene.par.h)
+    assert fluid_halo >= scene.par.support and wall_halo > 0
+    # wall particles lie on the line or behind it, never on the water side
+    x, y = walls.pos.T
+    assert ((y <= 1e-12) | (x <= 1e-12)).all()
+
+
+def test_dynamic_walls_start_hydrostatic_under_water():
+    scene = build_scene(load_case(CASES / "still_water.yaml",
+                                  ["particles.dx=0.02", "boundary.method=dynamic"]))
+    par, walls = scene.par, scene.walls
+    rho, y = walls.rho, walls.pos[:, 1]
+    assert rho.min() == par.rho0   # above the water: rest density
+    # a floor particle half a spacing below the floor, under 0.3 m of water
+    floor = (y < 0) & (walls.pos[:, 0] > 0.1) & (walls.pos[:, 0] < 0.9)
+    depth = 0.3 - y[floor]
+    b = par.rho0 * par.c0 ** 2 / par.gamma
+    expected = par.rho0 * (1.0 + par.rho0 * par.gravity * depth / b) ** (1.0 / par.gamma)
+    assert np.allclose(rho[floor], expected, rtol=1e-12)
+
+
+def test_dynamic_walls_hold_still_water(tmp_path):
+    # hydrostatics is the reference: pressure against rho0 g (H - y) after the
+    # first 0.5 s; measured at dx = 2 cm over 2 s: bottom-row pressure within
+    # 2.0%, L2 2.9%, interior particles (2h from every wall and the surface)
+    # moved 0.18 dx, none below the floor line
+    from parsph.analysis import hydrostatic_errors
+    out = tmp_path / "still.h5"
+    r = run_cli(CASES / "still_water.yaml", "--output", out, "--set", "particles.dx=0.02",
+                "--set", "boundary.method=dynamic")
+    assert r.returncode == 0, r.stderr
+    par = read_attrs(out, "parameters")
+    first = read_snapshot(out, 0)
+    for name in snapshot_names(out):
+        snap = read_snapshot(out, name)
+        fluid = snap["kind"] == 0
+        assert snap["position"][fluid, 1].min() > 0.0
+        walls = ~fluid
+        assert snap["density"][walls].min() >= par["rho0"]   # never below rest density
+        if snap["time"] >= 0.5:
+            err = hydrostatic_errors(snap, par["rho0"], par["gravity"], 0.3, par["dx"])
+            assert abs(err["bottom_error"]) < 0.03 and err["l2"] < 0.04, (name, err)
+    last = read_snapshot(out, -1)
+    fluid = first["kind"] == 0
+    x, y = first["position"][fluid].T
+    h = par["h"]
+    inner = (x > 2 * h) & (x < 1 - 2 * h) & (y < 0.3 - 2 * h)
+    moved = np.linalg.norm(last["position"][fluid] - first["position"][fluid], axis=1)
+    assert moved[inner].max() < 0.3 * par["dx"]
+
+
+@pytest.mark.parametrize("case,sets", [
+    ("dam_break", ["particles.dx=0.02"]),
+    ("wave_maker", ["particles.dx=0.01", "time.end=0.32"]),   # the moving plate
+])
+def test_dynamic_walls_hold_the_water(tmp_path, case, sets):
+    # with the guard's wall check off, count from the snapshots the fluid behind
+    # each wall line, the plate where its motion has it
+    out = tmp_path / "run.h5"
+    args = [CASES / f"{case}.yaml", "--output", out, "--set", "boundary.method=dynamic",
+            "--set", "guard.wall_crossing=false"]
+    for s in sets:
+        args += ["--set", s]
+    r = run_cli(*args)
+    assert r.returncode == 0, r.stderr
+    names = snapshot_names(out)
+    assert len(names) > 10
+    assert [penetrations(out, n) for n in names] == [0] * len(names)
+    if case == "wave_maker":
+        last = read_snapshot(out, -1)
+        assert last["wall_shift"][0][0] == pytest.approx(0.8 * 0.3)   # the plate moved
