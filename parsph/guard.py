@@ -29,7 +29,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from . import config as cfg
-from .kernels import guard as kernels
+from .kernels import health as kernels
 from .kernels import stepping
 from .kernels.state import SOUND
 

@@ -12,6 +12,7 @@ import numpy as np
 
 from .kernels import cells, neighbours
 from .kernels.clusters import cluster_labels
+from .kernels.records import Grid
 from .particles import ParticleSet
 
 
@@ -27,10 +28,10 @@ class CellList:
         self.start, self.items = cells.build_cells(pos, n, ids, self.ox, self.oy, self.inv_cell,
                                                    self.kx0, self.ky0, self.nx, self.ny)
 
-    def args(self):
-        """Arguments in the order every neighbour kernel takes them."""
-        return (self.start, self.items, self.ox, self.oy, self.inv_cell,
-                self.kx0, self.ky0, self.nx, self.ny)
+    def record(self) -> Grid:
+        """The cell list as the neighbour kernels take it."""
+        return Grid(self.start, self.items, float(self.ox), float(self.oy), self.inv_cell,
+                    int(self.kx0), int(self.ky0), int(self.nx), int(self.ny))
 
 
 class VerletList:
@@ -57,7 +58,7 @@ class VerletList:
         while True:
             if self.table.shape[0] != n:
                 self.table = np.empty((n, self.table.shape[1]), dtype=np.int64)
-            neighbours.build_lists(query.pos, n, query.ids, source.pos, source.ids, *grid.args(),
+            neighbours.build_lists(query.pos, n, query.ids, source.pos, source.ids, grid.record(),
                                    reach, self.same_set, self.count, self.table)
             longest = int(self.count.max(initial=0))
             if longest <= self.table.shape[1]:
@@ -78,4 +79,4 @@ def linked_groups(pos: np.ndarray, radius: float) -> np.ndarray:
     n = len(pos)
     pos = np.ascontiguousarray(pos, dtype=np.float64)
     grid = CellList(pos, n, np.arange(n, dtype=np.int64), radius, (0.0, 0.0))
-    return cluster_labels(pos, n, *grid.args(), radius)
+    return cluster_labels(pos, n, grid.record(), radius)

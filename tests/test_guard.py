@@ -10,7 +10,7 @@ import pytest
 
 from conftest import CASES, run_cli
 from parsph.io import read_attrs, read_snapshot, snapshot_names
-from parsph.kernels import guard as kernels
+from parsph.kernels import health as kernels
 from parsph.kernels import stepping
 
 # ------------------------------------------------------------------ kernels

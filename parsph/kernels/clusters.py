@@ -20,8 +20,12 @@ def _root(parent, i):
 
 
 @jit
-def cluster_labels(pos, n, cell_start, cell_items, ox, oy, inv_cell, kx0, ky0, nx, ny, radius):
-    """Label of each particle's group (the smallest index in the group)."""
+def cluster_labels(pos, n, grid, radius):
+    """Label of each particle's group (the smallest index in the group); ``grid``
+    (:class:`parsph.kernels.records.Grid`) bins ``pos[:n]``."""
+    cell_start, cell_items = grid.start, grid.items
+    ox, oy, inv_cell = grid.ox, grid.oy, grid.inv_cell
+    kx0, ky0, nx, ny = grid.kx0, grid.ky0, grid.nx, grid.ny
     parent = np.arange(n)
     r2max = radius * radius
     for i in range(n):

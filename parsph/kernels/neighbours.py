@@ -17,15 +17,18 @@ from .cells import cell_range
 
 
 @jit_parallel
-def build_lists(pos_q, n_q, ids_q, pos_s, ids_s, cell_start, cell_items,
-                ox, oy, inv_cell, kx0, ky0, nx, ny, radius, skip_same_id, count, table):
+def build_lists(pos_q, n_q, ids_q, pos_s, ids_s, grid, radius, skip_same_id, count, table):
     """Fill ``count[:n_q]`` and ``table[:n_q]`` with the sources (indices into
-    ``pos_s``) within ``radius`` of each query particle; with ``skip_same_id`` a
+    ``pos_s``, binned in ``grid``, a :class:`parsph.kernels.records.Grid`)
+    within ``radius`` of each query particle; with ``skip_same_id`` a
     particle is not its own neighbour. ``count[i]`` is the true number found:
     where it exceeds the table's width the row was cut, and the caller must
     build again with a wider table."""
     r2max = radius * radius
     width = table.shape[1]
+    cell_start, cell_items = grid.start, grid.items
+    ox, oy, inv_cell = grid.ox, grid.oy, grid.inv_cell
+    kx0, ky0, nx, ny = grid.kx0, grid.ky0, grid.nx, grid.ny
     for i in prange(n_q):
         xi = pos_q[i, 0]
         yi = pos_q[i, 1]

@@ -23,6 +23,11 @@ Viscosity = namedtuple("Viscosity", "alpha beta on")
 #: (0 = off), ``hydro`` = rho0 / c0^2 (the linearised hydrostatic density).
 Flow = namedtuple("Flow", "gx gy diffusion hydro")
 
+#: A cell list (:mod:`parsph.kernels.cells`): ``start``, ``items`` (arrays), the
+#: lattice origin ``ox, oy``, ``inv_cell`` = 1 / cell size, and the block of
+#: cells it covers, from (kx0, ky0), nx by ny.
+Grid = namedtuple("Grid", "start items ox oy inv_cell kx0 ky0 nx ny")
+
 #: The seed paper's Lennard-Jones wall force: D, cut-off r0, exponents p1 > p2.
 LennardJones = namedtuple("LennardJones", "strength r0 p1 p2")
 
