@@ -2,7 +2,6 @@
 condition (Crespo et al. 2007) against hydrostatics and walls that hold."""
 
 import re
-from pathlib import Path
 
 import numpy as np
 import pytest
