@@ -1,4 +1,5 @@
-"""Command line: ``parsph CASE.yaml [--set KEY=VALUE ...] [--output PATH]``."""
+"""Command line: ``parsph CASE.yaml [--set KEY=VALUE ...] [--output PATH]``, and
+``parsph --restart RUN.h5 [--from N] [--set time.end=T] [--output NEW.h5]``."""
 
 from __future__ import annotations
 
@@ -13,6 +14,7 @@ examples:
   parsph cases/dam_break.yaml
   parsph cases/dam_break.yaml --set time.end=0.2 --set particles.dx=0.01 --output db.h5
   mpirun -n 2 parsph cases/dam_break.yaml
+  parsph --restart db.h5 --set time.end=1.0       # continue db.h5 to t = 1 s
 
 A case that cannot run (unknown key, wrong type, value out of range, impossible
 geometry, a fixed time step above the stable limit) is refused with one line
@@ -24,6 +26,14 @@ a particle through a wall, a burst of outflow, a collapsing time step) is
 stopped by the guard: the message names the step, time, particle, quantity and
 limit, the last good state is the last snapshot (marked last_good), and the
 exit status is 3.
+
+An existing output file is not replaced unless --overwrite (or output.overwrite:
+true) is given. On SIGTERM or SIGINT every rank finishes its step, writes a
+snapshot marked checkpoint and the summary, and the run exits with 143 or 130;
+`parsph --restart RUN.h5` continues it (from its last complete snapshot, or
+--from N) with the same particle states, bit for bit, as a run that was not
+stopped, on any number of ranks. Only time.end, output.*, guard.* and
+parallel.* may change on a restart.
 """
 
 
@@ -36,7 +46,15 @@ def parser() -> argparse.ArgumentParser:
                    help="override a case key (dotted path, YAML value), e.g. --set time.dt=auto; "
                         "may be repeated")
     p.add_argument("--output", metavar="PATH",
-                   help="HDF5 output file (default: output.path, else <case name>.h5)")
+                   help="HDF5 output file (default: output.path, else <case name>.h5; with "
+                        "--restart: the file continued)")
+    p.add_argument("--overwrite", action="store_true",
+                   help="replace the output file if it exists")
+    p.add_argument("--restart", metavar="RUN.h5",
+                   help="continue the run in this file (its case, from its last complete "
+                        "snapshot); --set may change time.end, output.*, guard.*, parallel.*")
+    p.add_argument("--from", dest="from_index", type=int, metavar="N",
+                   help="with --restart: continue from snapshot N instead of the last one")
     p.add_argument("--check", action="store_true",
                    help="validate the case and print the resolved configuration, run nothing")
     p.add_argument("--keys", action="store_true", help="list every case key with its default")
@@ -54,19 +72,31 @@ def main(argv=None) -> int:
     if args.keys:
         print(describe_schema())
         return 0
-    if not args.case:
+    if args.restart and args.case:
+        return _fail(f"give a case file or --restart RUN.h5, not both ({args.case}, "
+                     f"{args.restart})")
+    if args.from_index is not None and not args.restart:
+        return _fail("--from N goes with --restart RUN.h5")
+    if not args.case and not args.restart:
         return _fail("a case file is required (see parsph --help)")
+    restart = None
     try:
-        case = load_case(args.case, args.overrides)
+        if args.restart:
+            from .restart import read_state, restart_case
+            _, case = restart_case(args.restart, args.overrides)
+            restart = read_state(args.restart, args.from_index)
+        else:
+            case = load_case(args.case, args.overrides)
     except CaseError as err:
         return _fail(str(err))
 
     from .parallel import abort_on_error
-    from .simulation import Simulation, world
+    from .simulation import Interrupted, Simulation, world
     comm = world()
     try:
         with abort_on_error(comm, passthrough=(CaseError,)):
-            sim = Simulation(case, comm=comm, output=args.output)
+            sim = Simulation(case, comm=comm, output=args.output, overwrite=args.overwrite,
+                             restart=restart)
     except CaseError as err:
         if comm.Get_rank() == 0:
             _fail(str(err))
@@ -80,8 +110,9 @@ def main(argv=None) -> int:
                   f"wall particles")
         return 0
     from .guard import GuardStop
+    previous = _catch_signals(sim)
     try:
-        with abort_on_error(comm, passthrough=(CaseError, GuardStop)):
+        with abort_on_error(comm, passthrough=(CaseError, GuardStop, Interrupted)):
             summary = sim.run()
     except CaseError as err:
         if comm.Get_rank() == 0:
@@ -93,13 +124,39 @@ def main(argv=None) -> int:
                 print(line)
             print(f"parsph: stopped by the guard at {stop}", file=sys.stderr)
         return 3
-    except KeyboardInterrupt:
-        print("\nparsph: interrupted; snapshots written so far are complete", file=sys.stderr)
-        return 130
+    except Interrupted as stop:
+        if comm.Get_rank() == 0:
+            for line in stop.summary.lines():
+                print(line)
+            print(f"parsph: {stop}", file=sys.stderr)
+        return 128 + stop.signum
+    finally:
+        _restore_signals(previous)
     if comm.Get_rank() == 0:
         for line in summary.lines():
             print(line)
     return 0
+
+
+def _catch_signals(sim):
+    """SIGTERM (what schedulers send before a time limit, and mpirun forwards to
+    every rank) and SIGINT only set a flag; the run acts on it at the end of the
+    step, on all ranks together. Returns the previous handlers."""
+    import signal
+
+    def note(signum, frame):
+        sim.signals[0 if signum == signal.SIGTERM else 1] = 1
+
+    previous = {}
+    for sig in (signal.SIGTERM, signal.SIGINT):
+        previous[sig] = signal.signal(sig, note)
+    return previous
+
+
+def _restore_signals(previous) -> None:
+    import signal
+    for sig, handler in previous.items():
+        signal.signal(sig, handler)
 
 
 if __name__ == "__main__":

@@ -202,6 +202,8 @@ class OutputConfig:
     progress: typing.Union[bool, str] = flag(
         AUTO, "progress line on the terminal: true, false or 'auto' (when stderr is a terminal)",
         auto=True)
+    overwrite: bool = flag(False, "replace an existing output file (otherwise the run is "
+                           "refused before any work; also --overwrite)")
 
 
 @dataclass(frozen=True)
@@ -473,6 +475,27 @@ def to_dict(case) -> dict:
             return {k: plain(x) for k, x in v.items()}
         return v
     return plain(case)
+
+
+def flat_keys(data, prefix="") -> dict:
+    """A plain case mapping as {dotted key: value} (list entries by index)."""
+    out = {}
+    if isinstance(data, dict):
+        for k, v in data.items():
+            out.update(flat_keys(v, f"{prefix}{k}."))
+    elif isinstance(data, list) and any(isinstance(v, (dict, list)) for v in data):
+        out[prefix[:-1] + ".len"] = len(data)
+        for k, v in enumerate(data):
+            out.update(flat_keys(v, f"{prefix}{k}."))
+    else:
+        out[prefix[:-1]] = data
+    return out
+
+
+def changed_keys(before: CaseConfig, after: CaseConfig) -> list:
+    """Dotted keys whose resolved values differ between two cases."""
+    a, b = flat_keys(to_dict(before)), flat_keys(to_dict(after))
+    return sorted(k for k in set(a) | set(b) if a.get(k, None) != b.get(k, None))
 
 
 def to_yaml(case) -> str:

@@ -60,14 +60,47 @@ def run(args, ranks: int = 1, timeout: float = None, env=None, oversubscribe: bo
         return subprocess.CompletedProcess(cmd, None, out, err)
 
 
+def _children(pid: int) -> list:
+    """Process ids whose parent is ``pid`` (from /proc)."""
+    out = []
+    for entry in os.listdir("/proc"):
+        if entry.isdigit():
+            try:
+                with open(f"/proc/{entry}/stat") as fh:
+                    # the command name is in parentheses and may hold spaces
+                    fields = fh.read().rsplit(")", 1)[1].split()
+            except OSError:
+                continue
+            if int(fields[1]) == pid:
+                out.append(int(entry))
+    return out
+
+
 def main(argv=None) -> int:
+    """Run parsph on N ranks. SIGTERM and SIGINT are passed on to the ranks
+    themselves, which finish their step, write a checkpoint and exit with 143
+    or 130, the status this returns (mpirun signalled itself would end the job
+    with status 1)."""
     argv = list(sys.argv[1:] if argv is None else argv)
     ranks = 2
     if len(argv) >= 2 and argv[0] in ("-n", "--ranks"):
         ranks = int(argv[1])
         argv = argv[2:]
     cmd = command(["-m", "parsph", *argv], ranks)
-    os.execvpe(cmd[0], cmd, environment())
+    proc = subprocess.Popen(cmd, env=environment())
+
+    def forward(signum, frame):
+        targets = _children(proc.pid) if ranks > 1 else [proc.pid]
+        for pid in targets or [proc.pid]:
+            try:
+                os.kill(pid, signum)
+            except ProcessLookupError:
+                pass
+
+    for sig in (signal.SIGTERM, signal.SIGINT):
+        signal.signal(sig, forward)
+    status = proc.wait()
+    return 128 - status if status < 0 else status
 
 
 if __name__ == "__main__":

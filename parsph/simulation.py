@@ -11,6 +11,7 @@ one is due; progress.
 from __future__ import annotations
 
 import math
+import signal
 import time
 from pathlib import Path
 
@@ -27,9 +28,21 @@ from .log import rank_zero
 from .motion import fastest_wall, move_walls
 from .parallel.exchange import Exchange
 from .parallel.reduce import largest, smallest, total
+from .particles import Kind, ParticleSet
 from .progress import Progress, want_progress
+from .restart import copy_start
 from .scene import build_scene
 from .summary import Summary
+
+
+class Interrupted(RuntimeError):
+    """A run stopped by SIGTERM or SIGINT after a checkpoint was written; raised
+    alike on every rank."""
+
+    def __init__(self, message: str, summary, signum: int):
+        super().__init__(message)
+        self.summary = summary
+        self.signum = signum
 
 
 def world():
@@ -38,10 +51,19 @@ def world():
     return MPI.COMM_WORLD
 
 
-def output_path(case: CaseConfig, override=None) -> Path:
+def output_path(case: CaseConfig, override=None, overwrite: bool = False) -> Path:
+    """Where the run writes; refuses a missing directory, a directory in place
+    of the file, and an existing file unless ``overwrite`` or output.overwrite."""
     path = Path(override or case.output.path or f"{case.name}.h5")
+    key = "--output" if override else "output.path"
     if not path.parent.exists() and str(path.parent) not in ("", "."):
-        raise CaseError(f"output.path = {str(path)!r}: directory {str(path.parent)!r} does not exist")
+        raise CaseError(f"{key} = {str(path)!r}: directory {str(path.parent)!r} does not exist")
+    if path.is_dir():
+        raise CaseError(f"{key} = {str(path)!r}: is a directory; name a file, e.g. "
+                        f"{str(path / 'run.h5')!r}")
+    if path.exists() and not (overwrite or case.output.overwrite):
+        raise CaseError(f"{key} = {str(path)!r}: the file exists; pass --overwrite (or set "
+                        f"output.overwrite: true) to replace it, or choose another path")
     return path
 
 
@@ -54,12 +76,17 @@ class Simulation:
     """
 
     def __init__(self, case: CaseConfig, comm=None, output=None, progress_stream=None,
-                 log=print):
+                 log=print, overwrite: bool = False, restart=None):
+        """``restart``: a :class:`parsph.restart.RestartState` to continue from
+        (into its own file, or into ``output``)."""
         self.case = case
         self.comm = comm if comm is not None else world()
         self.rank = self.comm.Get_rank()
         self.log = rank_zero(self.comm, log)
+        self.restart = restart
         scene = build_scene(case)
+        if restart is not None:
+            scene.fluid = _fluid_from(restart)
         self.par, self.fluid, self.walls = scene.par, scene.fluid, scene.walls
         self.lines, self.box = scene.lines, scene.box
         par = self.par
@@ -75,7 +102,18 @@ class Simulation:
                 f"(min of {self.cfl:g} h / c0 and {self.force_factor:g} sqrt(h / g), "
                 f"h = {par.h:g} m, c0 = {par.c0:.4g} m/s); "
                 f"use time.dt <= {limit:.3g} or --set time.dt=auto")
-        self.path = output_path(case, output)
+        self.append = restart is not None and (
+            output is None or Path(output).resolve() == Path(restart.path).resolve())
+        if self.append:
+            self.path = Path(restart.path)
+            if restart.later:
+                raise CaseError(f"--from {restart.index}: {restart.path} has {restart.later} "
+                                f"later snapshots; continue into a new file with --output")
+            if restart.time >= self.t_end * (1.0 - 1e-12):
+                raise CaseError(f"time.end = {self.t_end:g}: the run in {restart.path} is "
+                                f"already at t = {restart.time:.6g} s; set a later time.end")
+        else:
+            self.path = output_path(case, output, overwrite)
         skin = case.particles.skin * par.h
         fluid_halo, wall_halo = scene.method.halo_widths(par, skin)
         self.exchange = Exchange(self.comm, fluid_halo=fluid_halo, wall_halo=wall_halo,
@@ -86,6 +124,8 @@ class Simulation:
         self.boundary = (scene.method(par, self.walls, skin, origin) if len(self.lines)
                          else None)
         self.evaluator = RateEvaluator(par, self.boundary, skin, origin)
+        if restart is not None:
+            self._check_walls_match(restart)
         self.guard = Guard(case.guard, par, limit, self.lines, scene.method.crossing_depth(par),
                            scene.method.crossing_text(par))
         self.walls_move = self.lines.any_moving
@@ -104,6 +144,9 @@ class Simulation:
         self.fixed_ratio = 0.0
         self.last_snapshot_time = None
         self.summary = Summary(output=str(self.path))
+        #: set by a signal handler: [SIGTERM seen, SIGINT seen] on this rank
+        self.signals = [0, 0]
+        self.pending_signal = None
 
     # ------------------------------------------------------------------ loop
     def run(self) -> Summary:
@@ -138,12 +181,21 @@ class Simulation:
         if self.step == 1:
             s.first_step_seconds = time.perf_counter() - self.started
         if landing and self._output_time() == self.next_output * self.interval:
+            self.next_output += 1   # before the write: a restart from it aims at the next
             self._write_snapshot()
-            self.next_output += 1
         self.progress.update(self.t, self.step, dt)
+        if self.pending_signal is not None:
+            self._checkpoint(self.pending_signal)
 
     def _output_time(self) -> float:
-        return min(self.next_output * self.interval, self.t_end)
+        """The next time a step must land on: the next output time k interval,
+        or time.end if that comes first. A time.end that is an output time up to
+        rounding (0.15 against 3 x 0.05) is taken as that output time, so that a
+        run stopped there and continued lands where an uninterrupted run does."""
+        t_out = self.next_output * self.interval
+        if t_out <= self.t_end or abs(t_out - self.t_end) <= 1e-9 * self.interval:
+            return t_out
+        return self.t_end
 
     def _step_length(self):
         """The step's length (the stable step reduced over ranks, or the fixed
@@ -171,20 +223,83 @@ class Simulation:
         return dt, landing
 
     def _begin(self) -> None:
-        """Open the output, build lists and halos, write the initial snapshot."""
+        """Build lists and halos, open the output, write the initial snapshot (or,
+        on a restart, take up the state and counters of the snapshot continued)."""
         s = self.summary
-        self.writer = SnapshotWriter(self.path, self.comm, cfg.to_yaml(self.case),
-                                     self.case.name, self.par.as_attrs(), self._wall_attrs())
+        if self.restart is not None:
+            self._resume()
+        else:
+            self._rebuild()   # lists and halos exist before anything reads them
+            s.particles = int(total(self.comm, [self.fluid.n_owned + self.walls.n_owned])[0])
+            s.fluid_particles = int(total(self.comm, [self.fluid.n_owned])[0])
+            start_budget = self.budget()
+            s.mass_initial = start_budget["fluid_mass"]
+            s.energy_initial = start_budget["total_energy"]
+            self.writer = SnapshotWriter(
+                self.path, self.comm, cfg.to_yaml(self.case), self.case.name,
+                self.par.as_attrs(), self._wall_attrs(),
+                run_attrs={"initial_fluid_count": s.fluid_particles,
+                           "initial_particles": s.particles,
+                           "initial_fluid_mass": s.mass_initial,
+                           "initial_energy": s.energy_initial})
+            self._write_snapshot()
         if not parallel_hdf5_available():
             self.log("note: h5py has no MPI support; snapshots are gathered and written by rank 0")
-        self._rebuild()   # lists and halos exist before anything reads them
-        s.particles = int(total(self.comm, [self.fluid.n_owned + self.walls.n_owned])[0])
-        s.fluid_particles = int(total(self.comm, [self.fluid.n_owned])[0])
-        start_budget = self._write_snapshot()
-        s.mass_initial = start_budget["fluid_mass"]
-        s.energy_initial = start_budget["total_energy"]
         self.started = time.perf_counter()
         self.cpu_started = time.process_time()
+
+    def _resume(self) -> None:
+        """Continue from the restart snapshot: its time, step, counters and next
+        output; the neighbour lists rebuilt from the positions they were built
+        from in the run continued (so the sums run in the same order), then the
+        particles put where they are."""
+        r, s = self.restart, self.summary
+        a = r.attrs
+        self.t, self.step = r.time, r.step
+        self.dt = float(a["dt_last"])
+        self.next_output = int(a["next_output"])
+        if float(a.get("output_interval", self.interval)) != self.interval:
+            # output.interval changed: the first output time after t on the new grid
+            k = round(self.t / self.interval)
+            close = abs(self.t - k * self.interval) <= 1e-9 * self.interval
+            self.next_output = k + 1 if close else math.floor(self.t / self.interval) + 1
+        self.fixed_ratio = float(a["fixed_ratio"])
+        s.removed, s.mass_removed = int(a["removed_count"]), float(a["removed_mass"])
+        s.dt_min, s.dt_max = float(a["dt_min"]), float(a["dt_max"])
+        s.fluid_particles = int(r.run["initial_fluid_count"])
+        s.particles = int(r.run["initial_particles"])
+        s.mass_initial = float(r.run["initial_fluid_mass"])
+        s.energy_initial = float(r.run["initial_energy"])
+        s.snapshots = r.index + 1
+        f, w = self.fluid, self.walls
+        f.pos[: f.n_owned] = r.fields["build_position"][r.rows(f.ids[: f.n_owned])]
+        if self.walls_move:
+            w.pos[: w.n_owned] = r.fields["build_position"][r.rows(w.ids[: w.n_owned])]
+        self._rebuild()
+        f.pos[: f.n_owned] = r.fields["position"][r.rows(f.ids[: f.n_owned])]
+        if self.walls_move:
+            self._move_walls(self.t)
+        self.exchange.layout_changed = bool(a["layout_changed"])
+        if not self.append and self.rank == 0:
+            copy_start(r.path, self.path, r.name, cfg.to_yaml(self.case))
+        self.comm.Barrier()
+        self.writer = SnapshotWriter(self.path, self.comm, cfg.to_yaml(self.case),
+                                     self.case.name, {}, append_after=r.index)
+        self.last_snapshot_time = self.t
+
+    def _check_walls_match(self, r) -> None:
+        """The walls rebuilt from the case are those of the file (same ids and
+        kinds); the boundary method takes the densities it keeps as state."""
+        w = self.walls
+        nw = w.n_owned
+        rows = r.rows(w.ids[:nw])
+        ok = (rows < len(r.fields["id"])).all() and (r.fields["id"][np.minimum(
+            rows, len(r.fields["id"]) - 1)] == w.ids[:nw]).all()
+        if not ok or not (r.fields["kind"][rows] == w.kind[:nw]).all():
+            raise CaseError(f"--restart {r.path}: its wall particles are not those of its "
+                            f"case (a file of another parsph version?); the file is left as it was")
+        if self.boundary is not None:
+            self.boundary.restore(r.fields["density"][rows])
 
     # ------------------------------------------------------------------ walls and ranks
     def _move_walls(self, t: float) -> None:
@@ -233,6 +348,7 @@ class Simulation:
             "mass": np.concatenate([f.mass[:n], w.mass[:nw]]),
             "kind": np.concatenate([f.kind[:n], w.kind[:nw]]),
             "id": np.concatenate([f.ids[:n], w.ids[:nw]]),
+            "build_position": np.concatenate(self.exchange.build_positions(f, w, self.walls_move)),
         }
 
     def _write_snapshot(self) -> dict:
@@ -240,8 +356,13 @@ class Simulation:
             self._move_walls(self.t)
         b = self.budget()
         attrs = dict(b)
-        attrs["removed_count"] = self.summary.removed
-        attrs["removed_mass"] = self.summary.mass_removed
+        s = self.summary
+        attrs.update(removed_count=s.removed, removed_mass=s.mass_removed,
+                     # what a restart from here needs besides the particles
+                     dt_last=self.dt, next_output=self.next_output,
+                     output_interval=self.interval,
+                     layout_changed=int(self.exchange.layout_changed),
+                     dt_min=s.dt_min, dt_max=s.dt_max, fixed_ratio=self.fixed_ratio)
         if self.walls_move:
             attrs["wall_shift"] = self.lines.shifts(self.t)
         self.writer.write(self.t, self.step, self.snapshot_fields(), attrs)
@@ -264,8 +385,8 @@ class Simulation:
             keep = (p[:, 0] >= x0) & (p[:, 0] <= x1) & (p[:, 1] >= y0) & (p[:, 1] <= y1)
             out_mass = float(f.mass[:n][~keep].sum())
         out_local = 0 if keep is None else int(n - keep.sum())
-        trouble, out_count, out_mass = total(self.comm, [finding is not None, out_local,
-                                                         out_mass])
+        trouble, out_count, out_mass, sigterm, sigint = total(
+            self.comm, [finding is not None, out_local, out_mass, *self.signals])
         limit = self.guard.outflow_limit(self.summary.fluid_particles)
         if trouble == 0 and self.guard.enabled and out_count > limit:
             finding = self.guard.outflow_finding(f, self.box, int(out_count), limit)
@@ -278,6 +399,23 @@ class Simulation:
             if keep is not None:
                 f.keep_owned(keep)
             self.exchange.layout_changed = True
+        if sigint or sigterm:   # acted on at the end of the step (after its snapshot)
+            self.pending_signal = signal.SIGINT if sigint else signal.SIGTERM
+
+    def _checkpoint(self, signum) -> None:
+        """Every rank, on a signal: write the state at the end of this step as a
+        snapshot marked ``checkpoint``, the summary, and raise :class:`Interrupted`."""
+        if self.last_snapshot_time != self.t:
+            self._write_snapshot()
+        index = self.writer.count - 1
+        self.writer.mark(index, {"checkpoint": 1})
+        self.progress.close()
+        self._finish()
+        name = signal.Signals(signum).name
+        message = (f"stopped by {name} at t = {self.t:.6g} s (step {self.step}); snapshot "
+                   f"{index:06d} of {self.path} is a checkpoint; continue with: parsph "
+                   f"--restart {self.path}")
+        raise Interrupted(message, self.summary, int(signum))
 
     def _stop(self, finding, t_failed: float, undo: bool) -> None:
         """Every rank: report the step that failed (from ``t_failed``), write the
@@ -326,3 +464,11 @@ class Simulation:
         s.record_guard(self.comm, self.guard)
         self.writer.write_summary(s.as_attrs())
         return s
+
+
+def _fluid_from(r) -> ParticleSet:
+    """The fluid particles of a restart snapshot (sorted by id)."""
+    F = r.fields
+    fluid = F["kind"] == Kind.FLUID
+    return ParticleSet(F["position"][fluid], F["velocity"][fluid], F["density"][fluid],
+                       F["mass"][fluid], F["id"][fluid], F["kind"][fluid])

@@ -51,6 +51,7 @@ def main():
 
     def run(overrides):
         return parsph.run(case_file, [*overrides, f"boundary.method={args.boundary}",
+                                      "output.overwrite=true",
                                       "output.progress=false"], output=out)
 
     t0 = time.perf_counter()

@@ -2,12 +2,13 @@
 
     python scripts/compare_runs.py A.h5 B.h5 [--fields position velocity ...]
 
-For every snapshot both files have (by index), every field is compared as
+For every snapshot time both files have (a continued run's file may start at
+a later snapshot, or hold a checkpoint between output times), every field is compared as
 bytes after sorting the rows by particle id (so files written by any number of
 ranks compare alike; -0.0 and 0.0 count as different). Prints one line per
 snapshot: identical, or the largest absolute and relative difference of each
 field that differs. Exit status 0 when all compared snapshots are identical,
-1 when some differ, 2 when the files do not have the same snapshots.
+1 when some differ, 2 when the files have no snapshot time in common.
 """
 
 from __future__ import annotations
@@ -17,7 +18,7 @@ import sys
 
 import numpy as np
 
-from parsph.io import SNAPSHOT_FIELDS, read_snapshot, snapshot_names
+from parsph.io import SNAPSHOT_FIELDS, read_snapshot, read_times, snapshot_names
 
 
 def field_difference(a: np.ndarray, b: np.ndarray):
@@ -35,17 +36,17 @@ def field_difference(a: np.ndarray, b: np.ndarray):
 
 
 def compare(path_a, path_b, fields=SNAPSHOT_FIELDS):
-    """Per snapshot index: (time, {field: difference or None})."""
-    names_a, names_b = snapshot_names(path_a), snapshot_names(path_b)
-    if len(names_a) != len(names_b):
-        raise ValueError(f"{path_a} has {len(names_a)} snapshots, {path_b} has {len(names_b)}")
+    """Per snapshot in both: (name, time, {field: difference or None})."""
+    times_b = dict(zip(read_times(path_b), snapshot_names(path_b)))
+    pairs = [(n, times_b[t]) for t, n in zip(read_times(path_a), snapshot_names(path_a))
+             if t in times_b]
+    if not pairs:
+        raise ValueError(f"{path_a} and {path_b} have no snapshot time in common")
     out = []
-    for name_a, name_b in zip(names_a, names_b):
+    for name_a, name_b in pairs:
         a, b = read_snapshot(path_a, name_a), read_snapshot(path_b, name_b)
         diffs = {k: field_difference(a[k], b[k]) for k in fields}
-        if a["time"] != b["time"]:
-            diffs["time"] = (abs(a["time"] - b["time"]), np.inf)
-        out.append((float(a["time"]), diffs))
+        out.append((name_a, float(a["time"]), diffs))
     return out
 
 
@@ -61,14 +62,14 @@ def main(argv=None) -> int:
         print(f"compare_runs: {err}", file=sys.stderr)
         return 2
     same = True
-    for index, (t, diffs) in enumerate(rows):
+    for index, t, diffs in rows:
         differ = {k: d for k, d in diffs.items() if d is not None}
         if not differ:
-            print(f"{index:06d} t = {t:.6g} s: identical")
+            print(f"{index} t = {t:.6g} s: identical")
             continue
         same = False
         text = ", ".join(f"{k} {d[0]:.3g} (rel {d[1]:.3g})" for k, d in differ.items())
-        print(f"{index:06d} t = {t:.6g} s: {text}")
+        print(f"{index} t = {t:.6g} s: {text}")
     return 0 if same else 1
 
 

@@ -35,7 +35,7 @@ PIP="$VENV/bin/python -m pip"
 $PIP install -q --upgrade pip
 # Build tools pinned: Cython 3.3 has been seen to exhaust memory compiling h5py.
 $PIP install -q 'cython>=3.0,<3.1' 'setuptools>=77' pkgconfig wheel
-$PIP install -q numpy numba pyyaml pytest pytest-timeout matplotlib
+$PIP install -q numpy numba pyyaml pytest pytest-timeout matplotlib vtk
 
 mkdir -p "$WHEELS"
 export CC=mpicc

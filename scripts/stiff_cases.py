@@ -137,6 +137,7 @@ def run_case(case: StiffCase, quick: bool, workdir: Path, band: float = 0.3,
     if case.dt_factor > 0:
         sets.append(f"time.dt={case.dt_factor * stable_limit(case.scene, sets):.6g}")
     out = workdir / f"{case.name}{'_quick' if quick else ''}.h5"
+    out.unlink(missing_ok=True)   # a rerun replaces its own earlier file
     started = time.perf_counter()
     rc, stdout, stderr = run_parsph(CASES / f"{case.scene}.yaml", sets, out, case.ranks,
                                     timeout)

@@ -97,7 +97,7 @@ def test_unreadable_and_malformed_files(tmp_path, tmp_case):
 
 def test_output_directory_missing(tmp_path, tmp_case):
     r = run_cli(tmp_case(SMALL_TANK), "--output", tmp_path / "no" / "such" / "dir.h5")
-    refused(r, "output.path", "does not exist")
+    refused(r, "--output", "does not exist")
 
 
 def test_existing_output_untouched(tmp_path, tmp_case):

@@ -79,7 +79,7 @@ QUICK = ("particles.dx=0.02", "time.end=0.3", "output.interval=0.02")
 
 def run_guarded(tmp_path, *overrides):
     out = tmp_path / "run.h5"
-    args = [DAM, "--output", out]
+    args = [DAM, "--output", out, "--overwrite"]
     for o in QUICK + overrides:
         args += ["--set", o]
     return run_cli(*args), out

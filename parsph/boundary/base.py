@@ -82,6 +82,10 @@ class BoundaryMethod:
         return self.walls.rho[:nw], np.zeros(nw)
 
     # ------------------------------------------------------------------ own state
+    def restore(self, density: np.ndarray) -> None:
+        """On a restart: ``density`` of the owned wall particles as written (only a
+        method whose wall density is state uses it)."""
+
     def start_step(self) -> None:
         pass
 

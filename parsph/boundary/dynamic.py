@@ -89,6 +89,9 @@ class DynamicWalls(LayeredWalls):
         return self.walls.rho[:nw], pressure
 
     # the wall density is advanced with the fluid's (predictor-corrector)
+    def restore(self, density) -> None:
+        self.walls.rho[: self.walls.n_owned] = density
+
     def start_step(self) -> None:
         self.rho_start = self.walls.rho.copy()
 

@@ -22,7 +22,8 @@ h5py's ``mpio`` driver. A serial run is the same on one rank. When h5py was
 built without MPI, the slices are gathered and written by rank 0 instead.
 
 The file is closed after each snapshot, so a snapshot once written stays
-complete and readable even if the run is killed later.
+complete and readable even if the run is killed later. Rank 0 then rewrites
+the XDMF index beside it (:mod:`parsph.io.xdmf`).
 """
 
 from __future__ import annotations
@@ -31,8 +32,12 @@ import h5py
 import numpy as np
 
 from .. import __version__
+from . import xdmf
 
 SNAPSHOT_FIELDS = ("position", "velocity", "density", "pressure", "mass", "kind", "id")
+#: Written with every snapshot for a restart: where each particle was when the
+#: neighbour lists in use were built (the next steps' sums run in that order).
+RESTART_FIELDS = ("build_position",)
 
 
 def parallel_hdf5_available() -> bool:
@@ -43,17 +48,40 @@ class SnapshotWriter:
     """Writes the run's file; every rank of ``comm`` calls every method."""
 
     def __init__(self, path, comm, case_yaml: str, case_name: str, parameters: dict,
-                 walls: dict = None):
+                 walls: dict = None, run_attrs: dict = None, append_after: int = None):
+        """A new file, or with ``append_after`` = k an existing one continued
+        after its snapshot k (later, incomplete snapshots are dropped; the case
+        is updated to ``case_yaml``)."""
         self.path = str(path)
         self.comm = comm
         self.collective = parallel_hdf5_available()
         self.count = 0
+        #: what the XDMF index lists (kept here, so that it is written without
+        #: opening the file while other ranks may be writing it)
+        self.entries = []
+        if append_after is not None:
+            self.count = append_after + 1
+            if comm.Get_rank() == 0:
+                self.entries = [e for e in xdmf.read_entries(self.path)
+                                if int(e[0]) <= append_after]
+            comm.Barrier()
+            with self._open("a") as f:
+                if f is not None:
+                    f.attrs["case"] = case_yaml
+                    for name in sorted(f["snapshots"]):
+                        if int(name) > append_after:
+                            del f["snapshots"][name]
+                    if "summary" in f:
+                        del f["summary"]
+            return
         with self._open("w") as f:
             if f is not None:
                 f.attrs["parsph_version"] = __version__
                 f.attrs["case"] = case_yaml
                 f.attrs["case_name"] = case_name
                 f.attrs["ranks"] = comm.Get_size()
+                for k, v in (run_attrs or {}).items():
+                    f.attrs[k] = v
                 grp = f.create_group("parameters")
                 for k, v in parameters.items():
                     grp.attrs[k] = v
@@ -71,14 +99,15 @@ class SnapshotWriter:
 
     def write(self, time: float, step: int, fields: dict, attrs: dict) -> None:
         """Write one snapshot of this rank's owned particles (``fields`` holds
-        every name in :data:`SNAPSHOT_FIELDS`)."""
+        every name in :data:`SNAPSHOT_FIELDS` and :data:`RESTART_FIELDS`); the
+        snapshot is marked ``complete`` once all of it is written."""
         comm = self.comm
         n_local = len(fields["id"])
         counts = comm.allgather(n_local)
         offset = sum(counts[: comm.Get_rank()])
         total = sum(counts)
         if not self.collective:
-            gathered = {k: comm.gather(np.asarray(fields[k]), root=0) for k in SNAPSHOT_FIELDS}
+            gathered = {k: comm.gather(np.asarray(fields[k]), root=0) for k in fields}
             if comm.Get_rank() == 0:
                 fields = {k: np.concatenate(v) for k, v in gathered.items()}
                 offset, n_local = 0, total
@@ -94,7 +123,7 @@ class SnapshotWriter:
                 # would wait for ever on a rank that owns nothing: then every rank
                 # writes independently
                 collective = self.collective and min(counts) > 0
-                for k in SNAPSHOT_FIELDS:
+                for k in fields:
                     data = np.asarray(fields[k])
                     dset = grp.create_dataset(k, shape=(total,) + data.shape[1:], dtype=data.dtype)
                     if collective:
@@ -102,6 +131,12 @@ class SnapshotWriter:
                             dset[offset:offset + n_local] = data
                     elif n_local:
                         dset[offset:offset + n_local] = data
+                grp.attrs["complete"] = 1
+        if comm.Get_rank() == 0:
+            shapes = {k: ((total,) + np.shape(fields[k])[1:], np.asarray(fields[k]).dtype)
+                      for k in fields}
+            self.entries.append(xdmf.entry(name.split("/")[-1], time, shapes))
+            xdmf.write_xdmf(self.path, entries=self.entries)
         self.count += 1
 
     def mark(self, index: int, attrs: dict) -> None:
@@ -132,9 +167,14 @@ class _NoFile:
 
 # --------------------------------------------------------------------------- reading
 
-def snapshot_names(path) -> list:
+def snapshot_names(path, complete_only: bool = False) -> list:
+    """Names of the snapshots in a file, in order; with ``complete_only`` those
+    whose writing finished (a run killed while writing leaves one that did not)."""
     with h5py.File(path, "r") as f:
-        return sorted(f["snapshots"].keys())
+        names = sorted(f["snapshots"].keys())
+        if complete_only:
+            names = [n for n in names if f["snapshots"][n].attrs.get("complete", 0) == 1]
+        return names
 
 
 def read_snapshot(path, name_or_index=-1, sort_by_id: bool = True) -> dict:
@@ -147,12 +187,13 @@ def read_snapshot(path, name_or_index=-1, sort_by_id: bool = True) -> dict:
         snaps = f["snapshots"]
         name = name_or_index if isinstance(name_or_index, str) else sorted(snaps)[name_or_index]
         grp = snaps[name]
-        out = {k: grp[k][...] for k in SNAPSHOT_FIELDS}
+        fields = [k for k in SNAPSHOT_FIELDS + RESTART_FIELDS if k in grp]
+        out = {k: grp[k][...] for k in fields}
         out.update({k: grp.attrs[k] for k in grp.attrs})
         out["name"] = name
     if sort_by_id:
         order = np.argsort(out["id"], kind="stable")
-        for k in SNAPSHOT_FIELDS:
+        for k in fields:
             out[k] = out[k][order]
     return out
 

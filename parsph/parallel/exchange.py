@@ -120,6 +120,18 @@ class Exchange:
         self.rebuilds += 1
         self.seconds += time.perf_counter() - started
 
+    def build_positions(self, fluid: ParticleSet, walls: ParticleSet, walls_move: bool):
+        """(fluid, walls) positions of the owned particles when the lists in use
+        were built (the current ones where a rebuild is due anyway, or for walls
+        that do not move): what a restart needs to rebuild the same lists."""
+        n, nw = fluid.n_owned, walls.n_owned
+        if self.layout_changed or self.pos_at_build is None or len(self.pos_at_build) != n:
+            at_build = fluid.pos[:n]
+        else:
+            at_build = self.pos_at_build
+        wall_at_build = self.walls_at_build[:nw] if walls_move else walls.pos[:nw]
+        return at_build, wall_at_build
+
     def refresh(self, fluid: ParticleSet) -> None:
         self.fluid_halo.refresh(fluid)
 

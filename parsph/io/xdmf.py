@@ -1,0 +1,100 @@
+"""XDMF index of a run's HDF5 file, for ParaView and VisIt.
+
+``RUN.xdmf`` beside ``RUN.h5`` describes a temporal collection of point
+clouds, one per complete snapshot: the particles as a Polyvertex topology,
+their positions as XY geometry, and every field of the snapshot as a point
+attribute (vectors as 2-component vectors, the rest as scalars; the restart
+data are left out). The data
+stay in the HDF5 file: the XDMF text only points to its datasets, by the file
+name relative to the XDMF file. The run rewrites it after every snapshot, so
+a running or stopped run can be opened; ``scripts/xdmf.py RUN.h5`` writes it
+for an existing file.
+"""
+
+from __future__ import annotations
+
+import os
+from pathlib import Path
+from xml.sax.saxutils import quoteattr
+
+import h5py
+import numpy as np
+
+_NUMBER = {"f": "Float", "i": "Int", "u": "UInt"}
+#: not listed as attributes: the geometry itself, and the restart data
+SKIP = ("position", "build_position")
+
+
+def _item(h5_name: str, path: str, shape, dtype) -> str:
+    dims = " ".join(str(d) for d in shape)
+    kind = _NUMBER.get(dtype.kind, "Float")
+    if dtype.itemsize == 1 and kind in ("Int", "UInt"):
+        kind = "Char" if kind == "Int" else "UChar"
+    return (f'<DataItem Dimensions="{dims}" NumberType="{kind}" '
+            f'Precision="{dtype.itemsize}" Format="HDF">{h5_name}:{path}</DataItem>')
+
+
+def entry(key: str, time: float, fields: dict) -> tuple:
+    """What the index needs of one snapshot: its name, time and {field: (shape,
+    dtype)} (``position`` among them)."""
+    return key, float(time), {k: (tuple(v[0]), np.dtype(v[1])) for k, v in fields.items()}
+
+
+def read_entries(h5_path) -> list:
+    """The entries of the complete snapshots of a file."""
+    out = []
+    with h5py.File(h5_path, "r") as f:
+        snaps = f["snapshots"]
+        for key in sorted(snaps):
+            grp = snaps[key]
+            if grp.attrs.get("complete", 0) != 1 or "position" not in grp:
+                continue
+            out.append(entry(key, grp.attrs["time"],
+                             {k: (grp[k].shape, grp[k].dtype) for k in grp}))
+    return out
+
+
+def xdmf_text(h5_name: str, entries: list) -> str:
+    """The XDMF document for snapshot ``entries`` of the file named ``h5_name``."""
+    grids = []
+    for key, time, fields in entries:
+        n = fields["position"][0][0]
+        lines = [f'    <Grid Name="snapshot {key}" GridType="Uniform">',
+                 f'      <Time Value="{time!r}"/>',
+                 f'      <Topology TopologyType="Polyvertex" NumberOfElements="{n}"/>',
+                 '      <Geometry GeometryType="XY">',
+                 f'        {_item(h5_name, f"/snapshots/{key}/position", *fields["position"])}',
+                 '      </Geometry>']
+        for field in sorted(fields):
+            shape, dtype = fields[field]
+            if field in SKIP or len(shape) not in (1, 2) or shape[0] != n:
+                continue
+            kind = "Vector" if len(shape) == 2 else "Scalar"
+            lines += [f'      <Attribute Name={quoteattr(field)} AttributeType="{kind}" '
+                      f'Center="Node">',
+                      f'        {_item(h5_name, f"/snapshots/{key}/{field}", shape, dtype)}',
+                      '      </Attribute>']
+        lines.append("    </Grid>")
+        grids.append("\n".join(lines))
+    body = "\n".join(grids)
+    return ('<?xml version="1.0" ?>\n<!DOCTYPE Xdmf SYSTEM "Xdmf.dtd" []>\n'
+            '<Xdmf Version="2.0">\n  <Domain>\n'
+            '  <Grid Name="particles" GridType="Collection" CollectionType="Temporal">\n'
+            f"{body}\n  </Grid>\n  </Domain>\n</Xdmf>\n")
+
+
+def xdmf_path(h5_path) -> Path:
+    return Path(h5_path).with_suffix(".xdmf")
+
+
+def write_xdmf(h5_path, out=None, entries=None) -> Path:
+    """Write (atomically: a reader never sees half a file) the XDMF index of
+    ``h5_path``, from ``entries`` (default: read from the file); returns its
+    path (default: beside it, ``.xdmf``)."""
+    out = Path(out) if out is not None else xdmf_path(h5_path)
+    if entries is None:
+        entries = read_entries(h5_path)
+    tmp = out.with_name(out.name + ".tmp")
+    tmp.write_text(xdmf_text(Path(h5_path).name, entries))
+    os.replace(tmp, out)
+    return out
