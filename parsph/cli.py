@@ -28,7 +28,9 @@ limit, the last good state is the last snapshot (marked last_good), and the
 exit status is 3.
 
 An existing output file is not replaced unless --overwrite (or output.overwrite:
-true) is given. On SIGTERM or SIGINT every rank finishes its step, writes a
+true) is given. A file that cannot be written during the run (a full disk)
+ends it with one line and exit status 4; the snapshots before are complete.
+On SIGTERM or SIGINT every rank finishes its step, writes a
 snapshot marked checkpoint and the summary, and the run exits with 143 or 130;
 `parsph --restart RUN.h5` continues it (from its last complete snapshot, or
 --from N) with the same particle states, bit for bit, as a run that was not
@@ -110,9 +112,13 @@ def main(argv=None) -> int:
                   f"wall particles")
         return 0
     from .guard import GuardStop
+    from .io import OutputError
     previous = _catch_signals(sim)
+    # a failed write may hit one rank only: on several ranks it aborts the job
+    output_errors = (OutputError,) if comm.Get_size() == 1 else ()
     try:
-        with abort_on_error(comm, passthrough=(CaseError, GuardStop, Interrupted)):
+        with abort_on_error(comm, passthrough=(CaseError, GuardStop, Interrupted)
+                            + output_errors):
             summary = sim.run()
     except CaseError as err:
         if comm.Get_rank() == 0:
@@ -124,6 +130,11 @@ def main(argv=None) -> int:
                 print(line)
             print(f"parsph: stopped by the guard at {stop}", file=sys.stderr)
         return 3
+    except OutputError as err:
+        kept = (f"snapshots 000000 to {err.complete - 1:06d} are complete" if err.complete
+                else "no snapshot was written")
+        _fail(f"{err}; {kept}; make room and continue with: parsph --restart {sim.path}")
+        return 4
     except Interrupted as stop:
         if comm.Get_rank() == 0:
             for line in stop.summary.lines():

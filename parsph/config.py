@@ -253,8 +253,53 @@ class CaseConfig:
 
 # --------------------------------------------------------------------------- parsing
 
-def _show(value):
-    return yaml.safe_dump(value, default_flow_style=True, width=1000).strip().removesuffix("...").strip()
+def _show(value, limit: int = 80):
+    """A value as one short line of YAML (cut to ``limit`` characters)."""
+    try:
+        text = yaml.safe_dump(value, default_flow_style=True, width=1000)
+    except (RecursionError, yaml.YAMLError):
+        text = repr(value)
+    text = " ".join(text.strip().removesuffix("...").strip().split())
+    return text if len(text) <= limit else text[: limit - 3] + "..."
+
+
+class _UniqueKeyLoader(yaml.SafeLoader):
+    """YAML's safe loader, refusing a key given twice in one mapping (the plain
+    loader keeps the last silently)."""
+
+    def construct_mapping(self, node, deep=False):
+        seen = {}
+        for key_node, _ in node.value:
+            key = self.construct_object(key_node, deep=True)
+            try:
+                hash(key)
+            except TypeError:
+                continue   # an unhashable key: the base class reports it
+            if key in seen:
+                raise _DuplicateKey(key, key_node.start_mark.line + 1, seen[key])
+            seen[key] = key_node.start_mark.line + 1
+        return super().construct_mapping(node, deep)
+
+
+class _DuplicateKey(Exception):
+    def __init__(self, key, line, first):
+        super().__init__(key)
+        self.key, self.line, self.first = key, line, first
+
+
+def parse_yaml(text: str, where: str):
+    """YAML text into data; every way it can fail is a :class:`CaseError` naming ``where``."""
+    try:
+        return yaml.load(text, Loader=_UniqueKeyLoader)
+    except _DuplicateKey as dup:
+        raise CaseError(f"{where}: key {_show(dup.key)!s} given twice (lines {dup.first} and "
+                        f"{dup.line}); give each key once") from None
+    except RecursionError:
+        raise CaseError(f"{where}: nested too deeply to be a case file") from None
+    except yaml.YAMLError as err:
+        mark = getattr(err, "problem_mark", None)
+        at = f" at line {mark.line + 1}" if mark is not None else ""
+        raise CaseError(f"{where}: not valid YAML{at} ({getattr(err, 'problem', err)})") from None
 
 
 _DECIMAL = re.compile(r"^[+-]?(\d+\.?\d*|\.\d+)([eE][+-]?\d+)?$")
@@ -265,7 +310,10 @@ def _real(value, where):
         value = float(value)
     if isinstance(value, bool) or not isinstance(value, (int, float)):
         raise CaseError(f"{where} = {_show(value)}: expected a number")
-    return float(value)
+    try:
+        return float(value)
+    except OverflowError:
+        raise CaseError(f"{where} = {_show(value)}: must be finite") from None
 
 
 def _parse_number(meta, value, where):
@@ -278,7 +326,10 @@ def _parse_number(meta, value, where):
     if isinstance(value, str) or isinstance(value, bool) or not isinstance(value, (int, float)):
         allowed = "a number or 'auto'" if meta["auto"] else "a number"
         raise CaseError(f"{where} = {_show(value)}: expected {allowed}")
-    v = float(value)
+    try:
+        v = float(value)
+    except OverflowError:
+        raise CaseError(f"{where} = {_show(value)}: must be finite") from None
     if math.isnan(v):
         raise CaseError(f"{where} = nan: expected a number")
     if meta["integer"]:
@@ -372,10 +423,7 @@ def apply_override(data: dict, assignment: str) -> None:
         raise CaseError(f"--set {assignment}: expected KEY=VALUE, e.g. --set time.dt=auto")
     key, raw = assignment.split("=", 1)
     key = key.strip()
-    try:
-        value = yaml.safe_load(raw) if raw.strip() else None
-    except yaml.YAMLError as err:
-        raise CaseError(f"--set {key}: value {raw!r} is not valid YAML ({err.problem})") from None
+    value = parse_yaml(raw, f"--set {key}") if raw.strip() else None
     parts = key.split(".")
     if not key or any(not p for p in parts):
         raise CaseError(f"--set {assignment}: empty key")
@@ -406,15 +454,15 @@ def load_raw(path) -> dict:
     """Read a case file into a mapping; unreadable or malformed files are CaseErrors."""
     path = Path(path)
     try:
-        source = path.read_text()
+        raw = path.read_bytes()
     except OSError as err:
         raise CaseError(f"{path}: cannot read the case file ({err.strerror})") from None
     try:
-        data = yaml.safe_load(source)
-    except yaml.YAMLError as err:
-        mark = getattr(err, "problem_mark", None)
-        at = f" at line {mark.line + 1}" if mark is not None else ""
-        raise CaseError(f"{path}: not valid YAML{at} ({getattr(err, 'problem', err)})") from None
+        source = raw.decode("utf-8")
+    except UnicodeDecodeError as err:
+        raise CaseError(f"{path}: not UTF-8 text (byte {err.start} is 0x{raw[err.start]:02x}); "
+                        "a case file is YAML written in UTF-8") from None
+    data = parse_yaml(source, str(path))
     if data is None:
         data = {}
     if not isinstance(data, dict):

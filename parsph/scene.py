@@ -6,6 +6,7 @@ Everything here runs once, before the time loop, from a validated case.
 from __future__ import annotations
 
 import math
+import os
 from dataclasses import dataclass
 
 import numpy as np
@@ -145,7 +146,33 @@ class Scene:
     method: type
 
 
+#: memory a particle costs during a run, bytes (arrays, packed rows, rates,
+#: neighbour lists of ~30 entries, copies of the step start): an estimate
+BYTES_PER_PARTICLE = 700
+
+
+def check_size(case: CaseConfig, memory: float = None) -> None:
+    """Refuse, before anything is allocated, a scene whose particles would not
+    fit in this machine's memory (``memory`` bytes; default: all of it)."""
+    par = resolve_parameters(case)
+    fluid = 0.0
+    for b in case.fluid:
+        fluid += (math.floor((b.x[1] - b.x[0]) / par.dx + 1e-9)
+                  * math.floor((b.y[1] + b.hump_height - b.y[0]) / par.dx + 1e-9))
+    rows = boundary.method_class(case.boundary.method).wall_rows(par)
+    walls = sum((math.dist(w.start, w.end) / par.wall_spacing + 1) * rows for w in case.walls)
+    if memory is None:
+        memory = os.sysconf("SC_PAGE_SIZE") * os.sysconf("SC_PHYS_PAGES")
+    need = (fluid + walls) * BYTES_PER_PARTICLE
+    if need > 0.8 * memory:
+        raise CaseError(
+            f"particles.dx = {par.dx:g}: the scene would have about {fluid:.3g} fluid and "
+            f"{walls:.3g} wall particles, needing about {need / 2**30:.3g} GiB of memory; "
+            f"this machine has {memory / 2**30:.3g} GiB; use a larger dx")
+
+
 def build_scene(case: CaseConfig) -> Scene:
+    check_size(case)
     par = resolve_parameters(case)
     method = boundary.method_class(case.boundary.method)
     fluid = build_fluid(case, par)

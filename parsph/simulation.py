@@ -11,6 +11,7 @@ one is due; progress.
 from __future__ import annotations
 
 import math
+import os
 import signal
 import time
 from pathlib import Path
@@ -55,15 +56,25 @@ def output_path(case: CaseConfig, override=None, overwrite: bool = False) -> Pat
     """Where the run writes; refuses a missing directory, a directory in place
     of the file, and an existing file unless ``overwrite`` or output.overwrite."""
     path = Path(override or case.output.path or f"{case.name}.h5")
-    key = "--output" if override else "output.path"
+    key = "--output" if override else ("output.path" if case.output.path else
+                                       "output.path (default <name>.h5)")
+    try:
+        path.exists()
+    except OSError as err:
+        raise CaseError(f"{key} = {_cut(str(path))!r}: cannot be used as a file name "
+                        f"({err.strerror})") from None
     if not path.parent.exists() and str(path.parent) not in ("", "."):
-        raise CaseError(f"{key} = {str(path)!r}: directory {str(path.parent)!r} does not exist")
+        raise CaseError(f"{key} = {_cut(str(path))!r}: directory {_cut(str(path.parent))!r} "
+                        f"does not exist")
     if path.is_dir():
-        raise CaseError(f"{key} = {str(path)!r}: is a directory; name a file, e.g. "
-                        f"{str(path / 'run.h5')!r}")
+        raise CaseError(f"{key} = {_cut(str(path))!r}: is a directory; name a file, e.g. "
+                        f"{_cut(str(path / 'run.h5'))!r}")
     if path.exists() and not (overwrite or case.output.overwrite):
-        raise CaseError(f"{key} = {str(path)!r}: the file exists; pass --overwrite (or set "
-                        f"output.overwrite: true) to replace it, or choose another path")
+        raise CaseError(f"{key} = {_cut(str(path))!r}: the file exists; pass --overwrite (or "
+                        f"set output.overwrite: true) to replace it, or choose another path")
+    if not os.access(path.parent if str(path.parent) else ".", os.W_OK):
+        raise CaseError(f"{key} = {_cut(str(path))!r}: directory "
+                        f"{_cut(str(path.parent))!r} is not writable")
     return path
 
 
@@ -464,6 +475,10 @@ class Simulation:
         s.record_guard(self.comm, self.guard)
         self.writer.write_summary(s.as_attrs())
         return s
+
+
+def _cut(text: str, limit: int = 80) -> str:
+    return text if len(text) <= limit else text[: limit - 3] + "..."
 
 
 def _fluid_from(r) -> ParticleSet:

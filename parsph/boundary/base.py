@@ -36,6 +36,11 @@ class BoundaryMethod:
         raise NotImplementedError
 
     @classmethod
+    def wall_rows(cls, par) -> int:
+        """Rows of particles along each wall (for the size estimate)."""
+        return 1
+
+    @classmethod
     def wall_mass(cls, par) -> float:
         return 0.0
 
@@ -109,6 +114,10 @@ class LayeredWalls(BoundaryMethod):
         from ..scene import layer_points
         return [layer_points(lines, k, par.wall_spacing, par.wall_layers)
                 for k in range(len(lines))]
+
+    @classmethod
+    def wall_rows(cls, par) -> int:
+        return par.wall_layers
 
     @classmethod
     def wall_mass(cls, par) -> float:

@@ -1,7 +1,7 @@
 """Reading and writing parsph output files (HDF5)."""
 
-from .hdf5 import (RESTART_FIELDS, SNAPSHOT_FIELDS, SnapshotWriter, parallel_hdf5_available, read_attrs,
+from .hdf5 import (RESTART_FIELDS, SNAPSHOT_FIELDS, OutputError, SnapshotWriter, parallel_hdf5_available, read_attrs,
                    read_snapshot, read_times, snapshot_names)
 
-__all__ = ["RESTART_FIELDS", "SNAPSHOT_FIELDS", "SnapshotWriter", "parallel_hdf5_available", "read_attrs",
+__all__ = ["OutputError", "RESTART_FIELDS", "SNAPSHOT_FIELDS", "SnapshotWriter", "parallel_hdf5_available", "read_attrs",
            "read_snapshot", "read_times", "snapshot_names"]

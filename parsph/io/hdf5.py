@@ -28,6 +28,9 @@ the XDMF index beside it (:mod:`parsph.io.xdmf`).
 
 from __future__ import annotations
 
+import shutil
+from pathlib import Path
+
 import h5py
 import numpy as np
 
@@ -38,6 +41,33 @@ SNAPSHOT_FIELDS = ("position", "velocity", "density", "pressure", "mass", "kind"
 #: Written with every snapshot for a restart: where each particle was when the
 #: neighbour lists in use were built (the next steps' sums run in that order).
 RESTART_FIELDS = ("build_position",)
+
+
+class OutputError(RuntimeError):
+    """The output file could not be written (a full disk, a vanished directory):
+    the snapshots written before are complete; ``complete`` is their count."""
+
+    def __init__(self, message: str, complete: int):
+        super().__init__(message)
+        self.complete = complete
+
+
+def _failure(path, what: str, err: OSError, complete: int) -> OutputError:
+    detail = " ".join(str(err).split())
+    for known in ("No space left on device", "Disk quota exceeded", "Read-only file system",
+                  "Permission denied"):
+        if known in detail:
+            detail = known
+            break
+    else:
+        # HDF5 says only that the write failed: say why when the disk is full
+        try:
+            free = shutil.disk_usage(Path(path).resolve().parent).free
+        except OSError:
+            free = None
+        if free is not None and free < 2**20:
+            detail = f"No space left on device: {free // 1024} KiB free; HDF5: {detail}"
+    return OutputError(f"cannot write {what} of {path} ({detail[:200]})", complete)
 
 
 def parallel_hdf5_available() -> bool:
@@ -100,7 +130,14 @@ class SnapshotWriter:
     def write(self, time: float, step: int, fields: dict, attrs: dict) -> None:
         """Write one snapshot of this rank's owned particles (``fields`` holds
         every name in :data:`SNAPSHOT_FIELDS` and :data:`RESTART_FIELDS`); the
-        snapshot is marked ``complete`` once all of it is written."""
+        snapshot is marked ``complete`` once all of it is written. Raises
+        :class:`OutputError` when the file cannot be written."""
+        try:
+            self._write(time, step, fields, attrs)
+        except OSError as err:
+            raise _failure(self.path, f"snapshot {self.count:06d}", err, self.count) from None
+
+    def _write(self, time: float, step: int, fields: dict, attrs: dict) -> None:
         comm = self.comm
         n_local = len(fields["id"])
         counts = comm.allgather(n_local)
@@ -141,6 +178,13 @@ class SnapshotWriter:
 
     def mark(self, index: int, attrs: dict) -> None:
         """Add attributes to snapshot ``index`` (0-based) already written."""
+        try:
+            self._mark(index, attrs)
+        except OSError as err:
+            raise _failure(self.path, f"the marks of snapshot {index:06d}", err,
+                           self.count) from None
+
+    def _mark(self, index: int, attrs: dict) -> None:
         with self._open("a") as f:
             if f is not None:
                 grp = f[f"snapshots/{index:06d}"]
@@ -148,6 +192,12 @@ class SnapshotWriter:
                     grp.attrs[k] = v
 
     def write_summary(self, attrs: dict) -> None:
+        try:
+            self._write_summary(attrs)
+        except OSError as err:
+            raise _failure(self.path, "the summary", err, self.count) from None
+
+    def _write_summary(self, attrs: dict) -> None:
         with self._open("a") as f:
             if f is not None:
                 grp = f.require_group("summary")
