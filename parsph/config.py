@@ -236,6 +236,26 @@ class GuardConfig:
 
 
 @dataclass(frozen=True)
+class PressureProbeConfig:
+    name: str = text(dataclasses.MISSING, "probe name (its dataset in /probes)")
+    at: tuple = point(doc="where, [x, y] m; on a wall, the pressure a sensor there reads")
+
+
+@dataclass(frozen=True)
+class ElevationProbeConfig:
+    name: str = text(dataclasses.MISSING, "probe name (its dataset in /probes)")
+    x: float = number(dataclasses.MISSING, "where the free-surface height is measured, m")
+
+
+@dataclass(frozen=True)
+class ProbesConfig:
+    interval: float = number(0.0, "simulated time between samples, s; 0 = every step "
+                             "(sampled at the first step end at or past each time)", ge=0.0)
+    pressure: list = items(PressureProbeConfig, "SPH-interpolated pressure at points")
+    elevation: list = items(ElevationProbeConfig, "free-surface height at x")
+
+
+@dataclass(frozen=True)
 class CaseConfig:
     name: str = text("case", "case name")
     time: TimeConfig = section(TimeConfig)
@@ -249,6 +269,8 @@ class CaseConfig:
     output: OutputConfig = section(OutputConfig)
     parallel: ParallelConfig = section(ParallelConfig)
     guard: GuardConfig = section(GuardConfig)
+    probes: ProbesConfig = section(ProbesConfig, "pressure and surface probes sampled during "
+                                   "the run")
 
 
 # --------------------------------------------------------------------------- parsing
@@ -491,6 +513,16 @@ def _resolve_walls(case: CaseConfig) -> CaseConfig:
             raise CaseError(f"walls[{k}].motion = {w.motion!r}: no such entry in motions "
                             f"({allowed})")
         walls.append(w)
+    seen = {}
+    for kind in ("pressure", "elevation"):
+        for k, probe in enumerate(getattr(case.probes, kind)):
+            if not re.fullmatch(r"[A-Za-z0-9_.+-]+", probe.name):
+                raise CaseError(f"probes.{kind}[{k}].name = {_show(probe.name)}: letters, "
+                                "digits, '_', '.', '+' or '-' only")
+            if probe.name in seen or probe.name == "time":
+                raise CaseError(f"probes.{kind}[{k}].name = {probe.name!r}: already used "
+                                f"({seen.get(probe.name, 'probes.time')}); names must differ")
+            seen[probe.name] = f"probes.{kind}[{k}]"
     for name, m in case.motions.items():
         if m.kind == "constant" and m.ramp > m.duration:
             raise CaseError(f"motions.{name}.ramp = {m.ramp:g}: longer than motions.{name}."

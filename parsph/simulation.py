@@ -23,13 +23,14 @@ from .config import CaseConfig, CaseError
 from .evaluate import RateEvaluator
 from .guard import Guard, GuardStop, pick
 from .integrate import PredictorCorrector, initial_dt_limit, stable_dt
-from .io import SnapshotWriter, parallel_hdf5_available
+from .io import SnapshotWriter, parallel_hdf5_available, read_probes
 from .kernels import budgets
 from .log import rank_zero
 from .motion import fastest_wall, move_walls
 from .parallel.exchange import Exchange
 from .parallel.reduce import largest, smallest, total
 from .particles import Kind, ParticleSet
+from .probes import Probes
 from .progress import Progress, want_progress
 from .restart import copy_start
 from .scene import build_scene
@@ -139,6 +140,7 @@ class Simulation:
             self._check_walls_match(restart)
         self.guard = Guard(case.guard, par, limit, self.lines, scene.method.crossing_depth(par),
                            scene.method.crossing_text(par))
+        self.probes = Probes(case.probes, par, self.comm)
         self.walls_move = self.lines.any_moving
         self.wall_acceleration = scene.method.uses_wall_acceleration
         # a scene without moving walls never calls into wall motion
@@ -191,6 +193,8 @@ class Simulation:
         self._check_step(t_before)
         if self.step == 1:
             s.first_step_seconds = time.perf_counter() - self.started
+        if self.probes.due(self.t):
+            self.probes.sample(self.fluid, self.t)
         if landing and self._output_time() == self.next_output * self.interval:
             self.next_output += 1   # before the write: a restart from it aims at the next
             self._write_snapshot()
@@ -253,6 +257,8 @@ class Simulation:
                            "initial_particles": s.particles,
                            "initial_fluid_mass": s.mass_initial,
                            "initial_energy": s.energy_initial})
+            if self.probes.due(self.t):
+                self.probes.sample(self.fluid, self.t)
             self._write_snapshot()
         if not parallel_hdf5_available():
             self.log("note: h5py has no MPI support; snapshots are gathered and written by rank 0")
@@ -297,6 +303,8 @@ class Simulation:
         self.writer = SnapshotWriter(self.path, self.comm, cfg.to_yaml(self.case),
                                      self.case.name, {}, append_after=r.index)
         self.last_snapshot_time = self.t
+        if self.probes.active:
+            self.probes.resume(read_probes(self.path) if self.rank == 0 else {}, self.t)
 
     def _check_walls_match(self, r) -> None:
         """The walls rebuilt from the case are those of the file (same ids and
@@ -377,9 +385,14 @@ class Simulation:
         if self.walls_move:
             attrs["wall_shift"] = self.lines.shifts(self.t)
         self.writer.write(self.t, self.step, self.snapshot_fields(), attrs)
+        self._write_probes()
         self.summary.snapshots += 1
         self.last_snapshot_time = self.t
         return b
+
+    def _write_probes(self) -> None:
+        if self.probes.active:
+            self.writer.write_probes(self.probes.tables(), self.probes.descriptions())
 
     # ------------------------------------------------------------------ after a step
     def _check_step(self, t_before: float) -> None:
@@ -473,6 +486,7 @@ class Simulation:
         if self.fixed_dt is not None:
             s.fixed_dt_ratio = float(largest(self.comm, [self.fixed_ratio])[0])
         s.record_guard(self.comm, self.guard)
+        self._write_probes()
         self.writer.write_summary(s.as_attrs())
         return s
 

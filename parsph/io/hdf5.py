@@ -11,6 +11,8 @@ Layout::
                            wall_shift (W, 2), the walls' displacement, when walls move
         position (N, 2)  velocity (N, 2)  density (N)  pressure (N)
         mass (N)         kind (N) int8    id (N) int64
+    /probes                time (K,) and one dataset (K,) per probe (attrs: kind,
+                           at or x, unit), rewritten with every snapshot
     /summary               attrs: written once the run has ended (or was
                            stopped by the guard: ``stopped_by_guard``,
                            ``guard_message``; the snapshot of the last good
@@ -191,6 +193,26 @@ class SnapshotWriter:
                 for k, v in attrs.items():
                     grp.attrs[k] = v
 
+    def write_probes(self, tables: dict, descriptions: dict) -> None:
+        """Replace ``/probes``: ``time`` (K,) and one dataset (K,) per probe, its
+        kind, place and unit as attributes (every rank calls it with the same
+        tables; rank 0 writes the values)."""
+        try:
+            with self._open("a") as f:
+                if f is None:
+                    return
+                if "probes" in f:
+                    del f["probes"]
+                grp = f.create_group("probes")
+                for name, values in tables.items():
+                    dset = grp.create_dataset(name, shape=values.shape, dtype=values.dtype)
+                    for k, v in descriptions.get(name, {"unit": "s"}).items():
+                        dset.attrs[k] = v
+                    if self.comm.Get_rank() == 0 or not self.collective:
+                        dset[...] = values
+        except OSError as err:
+            raise _failure(self.path, "the probes", err, self.count) from None
+
     def write_summary(self, attrs: dict) -> None:
         try:
             self._write_summary(attrs)
@@ -246,6 +268,14 @@ def read_snapshot(path, name_or_index=-1, sort_by_id: bool = True) -> dict:
         for k in fields:
             out[k] = out[k][order]
     return out
+
+
+def read_probes(path) -> dict:
+    """{'time': (K,), name: (K,)} of a file's ``/probes`` (empty if it has none)."""
+    with h5py.File(path, "r") as f:
+        if "probes" not in f:
+            return {}
+        return {k: f["probes"][k][...] for k in f["probes"]}
 
 
 def read_times(path) -> np.ndarray:

@@ -73,3 +73,10 @@ def gradient_factor(r, inv_h, grad_norm, kernel=CUBIC_SPLINE):
         return grad_norm * (-2.0 + 1.5 * q)
     t = 2.0 - q
     return -0.5 * grad_norm * t * t / q
+
+
+@jit
+def kernel_values(r, h, kernel, out):
+    """W(r_k, h) for every distance of ``r`` into ``out`` (2D)."""
+    for k in range(r.shape[0]):
+        out[k] = kernel_value(r[k], h, kernel)

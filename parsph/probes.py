@@ -1,0 +1,166 @@
+"""Probes: pressure at points and free-surface height at x, sampled during the
+run at step ends (they never shorten a step, so a run with probes gives the
+same particle states, bit for bit, as the same run without them).
+
+Sampling: at the first step end at or past each multiple of
+``probes.interval`` (every step end when it is 0), stamped with that step
+end's time. Every rank sends the owned fluid particles within the kernel
+support 2h of a probe to rank 0, which sums them in the order of their ids,
+so the values are the same on any number of ranks.
+
+- Pressure at a point x (Shepard-normalised SPH interpolation over the fluid,
+  each neighbour's pressure carried to x with the hydrostatic gradient, as
+  Adami et al. 2012 do for their wall particles):
+
+      P(x) = sum_j [P_j + rho_j g . (x - x_j)] W(x - x_j) V_j / sum_j W(x - x_j) V_j,
+
+  V_j = m_j / rho_j; NaN when the fluid covers less than a tenth of the kernel
+  there (sum_j W V_j < 0.1). On a wall the sum has fluid on the water side
+  only; without the gradient term it would give the pressure at the
+  neighbours' centroid, about h above the wall (2.5% low on the floor of the
+  still-water tank), with it the pressure a sensor flush with the wall reads.
+  Probes stay where they are put (they do not move with a moving wall).
+- Free-surface height at x: the highest y at which the fluid's kernel-weighted
+  volume fraction sum_j W((x, y) - x_j) V_j is at least 1/2 (half the
+  interior value), found on a 1/20 dx ladder and refined by bisection; NaN
+  where no fluid is within 2h of the vertical line. A lone droplet does not
+  reach 1/2, so spray above the surface is not counted.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from .kernels.eos import tait_pressure
+from .kernels.smoothing import kernel_values
+
+
+class Probes:
+    """The probes of a case (``cfg``: :class:`parsph.config.ProbesConfig`)."""
+
+    def __init__(self, cfg, par, comm):
+        self.interval = cfg.interval
+        self.points = [(p.name, np.array(p.at, dtype=float)) for p in cfg.pressure]
+        self.columns = [(p.name, float(p.x)) for p in cfg.elevation]
+        self.par = par
+        self.eos = par.tait()
+        self.comm = comm
+        self.rank = comm.Get_rank()
+        self.reach = par.support
+        self.times = []
+        self.values = {name: [] for name, _ in self.points + self.columns}
+        self.next_sample = 0
+
+    @property
+    def active(self) -> bool:
+        return bool(self.points or self.columns)
+
+    def names(self) -> list:
+        return [n for n, _ in self.points] + [n for n, _ in self.columns]
+
+    def due(self, t: float) -> bool:
+        if not self.active:
+            return False
+        if self.interval == 0.0:
+            return True
+        return t >= self.next_sample * self.interval * (1.0 - 1e-12)
+
+    def sample(self, fluid, t: float) -> None:
+        """Take one sample of every probe (collective: every rank calls it)."""
+        n = fluid.n_owned
+        pos, rho, mass, ids = fluid.pos[:n], fluid.rho[:n], fluid.mass[:n], fluid.ids[:n]
+        mine = []
+        for k, (_, at) in enumerate(self.points):
+            near = np.flatnonzero(np.hypot(pos[:, 0] - at[0], pos[:, 1] - at[1]) < self.reach)
+            mine.append(near)
+        for k, (_, x) in enumerate(self.columns):
+            mine.append(np.flatnonzero(np.abs(pos[:, 0] - x) < self.reach))
+        sent = []
+        for near in mine:
+            p = np.empty(len(near))
+            tait_pressure(len(near), np.ascontiguousarray(rho[near]), self.eos, p)
+            sent.append((ids[near], pos[near], mass[near] / rho[near], p, rho[near]))
+        gathered = self.comm.gather(sent, root=0)
+        if self.rank == 0:
+            self.times.append(t)
+            for k, name in enumerate(self.names()):
+                parts = [g[k] for g in gathered]
+                i = np.concatenate([q[0] for q in parts])
+                order = np.argsort(i, kind="stable")
+                xy = np.concatenate([q[1] for q in parts]).reshape(-1, 2)[order]
+                vol = np.concatenate([q[2] for q in parts])[order]
+                p = np.concatenate([q[3] for q in parts])[order]
+                density = np.concatenate([q[4] for q in parts])[order]
+                if k < len(self.points):
+                    value = self._pressure(self.points[k][1], xy, vol, p, density)
+                else:
+                    value = self._surface(self.columns[k - len(self.points)][1], xy, vol)
+                self.values[name].append(value)
+        if self.interval > 0.0:
+            self.next_sample = math.floor(t / self.interval * (1.0 + 1e-12)) + 1
+
+    def _weights(self, at, xy):
+        r = np.hypot(xy[:, 0] - at[0], xy[:, 1] - at[1])
+        w = np.empty(len(r))
+        kernel_values(r, self.par.h, self.par.kernel, w)
+        return w
+
+    def _pressure(self, at, xy, vol, p, density) -> float:
+        wv = self._weights(at, xy) * vol
+        total = math.fsum(wv)
+        if total < 0.1:
+            return math.nan
+        # gravity along -y: P_j + rho_j g . (x - x_j) = P_j - rho_j g (y - y_j)
+        carried = p - density * self.par.gravity * (at[1] - xy[:, 1])
+        return math.fsum(wv * carried) / total
+
+    def _fullness(self, x, y, xy, vol) -> float:
+        return math.fsum(self._weights((x, y), xy) * vol)
+
+    def _surface(self, x, xy, vol) -> float:
+        if len(xy) == 0:
+            return math.nan
+        step = 0.05 * self.par.dx
+        y = float(xy[:, 1].max()) + self.reach
+        bottom = float(xy[:, 1].min()) - self.reach
+        while y > bottom and self._fullness(x, y, xy, vol) < 0.5:
+            y -= step
+        if y <= bottom:
+            return math.nan
+        lo, hi = y, y + step   # fullness(lo) >= 1/2 > fullness(hi)
+        for _ in range(30):
+            mid = 0.5 * (lo + hi)
+            if self._fullness(x, mid, xy, vol) >= 0.5:
+                lo = mid
+            else:
+                hi = mid
+        return lo
+
+    # ------------------------------------------------------------------ output
+    def tables(self) -> dict:
+        """{'time': (K,), name: (K,)} of the samples so far (rank 0's; the others
+        get them by broadcast, as every rank takes part in writing them)."""
+        data = None
+        if self.rank == 0:
+            data = {"time": np.array(self.times, dtype=float)}
+            data.update({k: np.array(v, dtype=float) for k, v in self.values.items()})
+        return self.comm.bcast(data, root=0)
+
+    def descriptions(self) -> dict:
+        out = {name: {"kind": "pressure", "at": at, "unit": "Pa"} for name, at in self.points}
+        out.update({name: {"kind": "elevation", "x": x, "unit": "m"}
+                    for name, x in self.columns})
+        return out
+
+    def resume(self, tables: dict, t: float) -> None:
+        """Take up the samples a file holds up to time t (a restart)."""
+        if self.rank == 0 and tables:
+            keep = tables["time"] <= t
+            self.times = list(tables["time"][keep])
+            for name in self.values:
+                self.values[name] = list(tables[name][keep]) if name in tables else \
+                    [math.nan] * len(self.times)
+        if self.interval > 0.0:
+            self.next_sample = math.floor(t / self.interval * (1.0 + 1e-12)) + 1

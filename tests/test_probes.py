@@ -1,0 +1,123 @@
+"""Probes sampled during the run: against hydrostatics, against the wave gauge
+on the snapshots, the same on 2 ranks and after a restart, and without any
+effect on the run."""
+
+import math
+import os
+import shutil
+import sys
+
+import numpy as np
+import pytest
+
+from conftest import CASES, ROOT, run_cli
+from parsph import launch
+from parsph.io import read_attrs, read_probes, read_snapshot, snapshot_names
+
+sys.path.insert(0, str(ROOT / "scripts"))
+
+STILL_PROBES = ("probes={interval: 0.02, pressure: ["
+                "{name: floor, at: [0.5, 0.0]}, {name: corner, at: [0.0, 0.0]}, "
+                "{name: wall, at: [1.0, 0.1]}, {name: mid, at: [0.3, 0.15]}, "
+                "{name: upper, at: [0.7, 0.22]}], elevation: [{name: surface, x: 0.5}]}")
+
+
+def run(tmp_path, name, case, *overrides):
+    out = tmp_path / f"{name}.h5"
+    args = [CASES / f"{case}.yaml", "--output", out]
+    for o in overrides:
+        args += ["--set", o]
+    r = run_cli(*args)
+    assert r.returncode == 0, r.stderr
+    return out
+
+
+def test_pressure_probes_read_hydrostatics(tmp_path):
+    # still water, 0.3 m deep, dx = 2 cm (2h = 8 cm): every probe below the top
+    # 2h, on the floor, in the corner, on a side wall and inside, within 1% of
+    # rho0 g (H - y) at every sample after the first 0.5 s; the surface probe
+    # within a quarter dx of 0.3 m
+    out = run(tmp_path, "still", "still_water", "particles.dx=0.02", "time.end=1.5",
+              STILL_PROBES)
+    t = read_probes(out)
+    assert len(t["time"]) == 76 and t["time"][0] == 0.0
+    later = t["time"] >= 0.5
+    par = read_attrs(out, "parameters")
+    for name, y in (("floor", 0.0), ("corner", 0.0), ("wall", 0.1), ("mid", 0.15),
+                    ("upper", 0.22)):
+        exact = par["rho0"] * par["gravity"] * (0.3 - y)
+        error = np.abs(t[name][later] / exact - 1.0)
+        assert error.max() < 0.01, (name, error.max())
+    assert np.abs(t["surface"][later] - 0.3).max() < 0.25 * par["dx"]
+
+
+def test_probes_do_not_change_the_run(tmp_path):
+    plain = run(tmp_path, "plain", "still_water", "particles.dx=0.02", "time.end=0.2")
+    probed = run(tmp_path, "probed", "still_water", "particles.dx=0.02", "time.end=0.2",
+                 STILL_PROBES.replace("interval: 0.02", "interval: 0"))
+    assert len(read_probes(probed)["time"]) > 100   # every step
+    names = snapshot_names(plain)
+    assert names == snapshot_names(probed)
+    for name in names:
+        a, b = read_snapshot(plain, name), read_snapshot(probed, name)
+        for key in ("position", "velocity", "density"):
+            assert a[key].tobytes() == b[key].tobytes(), (name, key)
+
+
+def test_elevation_probe_agrees_with_the_wave_gauge(tmp_path):
+    # the gravity wave from a hump: the probe (sampled at the snapshots' step
+    # ends) against wave_gauge.py's top of the bulk fluid within dx of x. The
+    # gauge reads the top particle's centre, half a dx below the surface that
+    # particle's cell reaches; the probe reads the surface: measured, the
+    # probe is 0.45 to 0.56 dx above the gauge, and 1.0 dx once at a crest
+    from wave_gauge import gauge_history
+    xs = (0.5, 1.0, 1.5)
+    probes = "probes={interval: 0.05, elevation: [" + ", ".join(
+        f"{{name: G{k}, x: {x}}}" for k, x in enumerate(xs)) + "]}"
+    out = run(tmp_path, "wave", "gravity_wave", "particles.dx=0.01", "time.end=0.4",
+              "output.interval=0.05", probes)
+    t_probe = read_probes(out)
+    t_gauge, eta = gauge_history(out, xs)
+    assert np.array_equal(t_probe["time"], t_gauge)
+    dx = read_attrs(out, "parameters")["dx"]
+    for k in range(len(xs)):
+        diff = np.abs(t_probe[f"G{k}"] - (eta[:, k] + 0.5 * dx))
+        assert diff.max() < 0.6 * dx, (xs[k], diff.max())
+    # the hump's crest falls: the middle probe sees it
+    assert t_probe["G2"][0] > 0.29 and t_probe["G2"][-1] < 0.2
+
+
+@pytest.mark.mpi
+@pytest.mark.skipif(shutil.which("mpirun") is None, reason="no mpirun")
+def test_probes_are_the_same_on_two_ranks_and_after_a_restart(tmp_path):
+    sets = ["particles.dx=0.02", "time.end=0.3", "output.interval=0.1", STILL_PROBES]
+    serial = run(tmp_path, "serial", "still_water", *sets)
+    two = tmp_path / "two.h5"
+    args = ["-m", "parsph", CASES / "still_water.yaml", "--output", two]
+    for o in sets[:1] + ["time.end=0.1"] + sets[2:]:
+        args += ["--set", o]
+    r = launch.run(args, ranks=2, timeout=300, env=dict(os.environ, NUMBA_NUM_THREADS="1"))
+    assert r.returncode == 0, r.stderr
+    r = run_cli("--restart", two, "--set", "time.end=0.3")
+    assert r.returncode == 0, r.stderr
+    a, b = read_probes(serial), read_probes(two)
+    assert sorted(a) == sorted(b) and len(a["time"]) == 16
+    for name in a:
+        assert a[name].tobytes() == b[name].tobytes(), name
+    assert not any(math.isnan(v) for v in a["floor"])
+
+
+def test_plot_probes_script(tmp_path):
+    import subprocess
+    out = run(tmp_path, "still", "still_water", "particles.dx=0.04", "time.end=0.1",
+              STILL_PROBES)
+    r = subprocess.run([sys.executable, ROOT / "scripts" / "plot_probes.py", out, "--csv",
+                        tmp_path / "p.csv"], capture_output=True, text=True)
+    assert r.returncode == 0, r.stderr
+    assert (tmp_path / "still_probes.png").stat().st_size > 10000
+    table = np.loadtxt(tmp_path / "p.csv", delimiter=",", skiprows=1)
+    assert table.shape == (6, 7)   # t = 0, 0.02, ..., 0.1; time and six probes
+    plain = run(tmp_path, "plain", "still_water", "particles.dx=0.04", "time.end=0.02")
+    r = subprocess.run([sys.executable, ROOT / "scripts" / "plot_probes.py", plain],
+                       capture_output=True, text=True)
+    assert r.returncode == 2 and "no probes" in r.stderr
