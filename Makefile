@@ -8,9 +8,12 @@ setup:
 	@bash scripts/setup.sh
 
 # the main job: the sloshing tank on 2 ranks, one numba thread each (parsph.launch
-# sets what mpirun needs)
+# sets what mpirun needs), then its figures; a second `make run` replaces its own
+# earlier output
 run: setup
-	$(PY) -m parsph.launch -n 2 cases/sloshing.yaml --output sloshing.h5
+	$(PY) -m parsph.launch -n 2 cases/sloshing.yaml --output sloshing.h5 --overwrite
+	@echo "figures of the run:"
+	@$(PY) scripts/sloshing_figures.py sloshing.h5
 
 test: setup
 	$(PY) -m pytest -q
@@ -22,4 +25,5 @@ bench: setup
 	NUMBA_NUM_THREADS=1 $(PY) scripts/bench.py
 
 clean:
-	rm -rf $(VENV) .pytest_cache *.h5
+	rm -rf $(VENV) .pytest_cache *.h5 *.xdmf sloshing_frames.png sloshing_walls.png \
+		sloshing_walls.csv sloshing.gif
