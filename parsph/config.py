@@ -204,6 +204,10 @@ class OutputConfig:
         auto=True)
     overwrite: bool = flag(False, "replace an existing output file (otherwise the run is "
                            "refused before any work; also --overwrite)")
+    precision: str = text("double", "snapshot fields in 'double' (float64) or 'single' "
+                          "(float32; the latest state is also kept in double in /restart, "
+                          "so the run can be continued from its last snapshot)",
+                          choices=("double", "single"))
 
 
 @dataclass(frozen=True)

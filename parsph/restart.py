@@ -23,6 +23,7 @@ import numpy as np
 import yaml
 
 from .config import CaseError, apply_override, changed_keys, parse_case
+from .io.hdf5 import static_fields
 
 #: Keys (dotted prefixes) a restart may change.
 MAY_CHANGE = ("time.end", "output.", "guard.", "parallel.")
@@ -106,15 +107,34 @@ def read_state(path, index=None) -> RestartState:
                     raise _refuse(path, f"--from {index}: no complete snapshot {name} "
                                         f"(complete: {complete[0]} to {complete[-1]})")
             grp = snaps[name]
-            missing = [k for k in ("id", "position", "velocity", "density", "mass", "kind",
-                                   "build_position") if k not in grp]
+            state = grp
+            if "build_position" not in grp and "restart" in f:
+                # written in single precision: the full state of the last snapshot
+                if f["restart"].attrs.get("snapshot") != name:
+                    raise _refuse(path, f"snapshot {name} was written in single precision; "
+                                        f"only the last one, {f['restart'].attrs.get('snapshot')}"
+                                        ", can be continued (its full state is in /restart)")
+                state = f["restart"]
+            missing = [k for k in ("id", "position", "velocity", "density", "build_position")
+                       if k not in state]
+            missing += [k for k in ("kind",) if k not in grp]
             missing += [k for k in STATE_ATTRS if k not in grp.attrs]
             missing += [k for k in RUN_ATTRS if k not in f.attrs]
             if missing:
                 raise _refuse(path, f"snapshot {name} lacks {missing[0]!r}, which a restart "
                                     "needs (written by an older parsph?)")
-            fields = {k: grp[k][...] for k in ("id", "position", "velocity", "density", "mass",
-                                               "kind", "build_position")}
+            fields = {k: state[k][...] for k in ("id", "position", "velocity", "density",
+                                                 "build_position")}
+            # kind and mass by id: from the snapshot, and from /static
+            kind = dict(zip(grp["id"][...], grp["kind"][...]))
+            fields["kind"] = np.array([kind[i] for i in fields["id"]], dtype=np.int8)
+            static = static_fields(f)
+            if "mass" in state:
+                fields["mass"] = state["mass"][...]
+            elif static:
+                fields["mass"] = static["mass"][np.searchsorted(static["id"], fields["id"])]
+            else:
+                raise _refuse(path, "no particle masses (/static) in the file")
             attrs = {k: grp.attrs[k] for k in grp.attrs}
             run = {k: f.attrs[k] for k in RUN_ATTRS}
             later = sum(1 for n in complete if n > name)
@@ -133,7 +153,8 @@ def copy_start(source, target, name: str, case_yaml: str) -> None:
         for k, v in src.attrs.items():
             dst.attrs[k] = v
         dst.attrs["case"] = case_yaml
-        for group in ("parameters", "walls"):
-            src.copy(src[group], dst, group)
+        for group in ("parameters", "walls", "static", "restart"):
+            if group in src:
+                src.copy(src[group], dst, group)
         dst.create_group("snapshots")
         src.copy(src["snapshots"][name], dst["snapshots"], name)

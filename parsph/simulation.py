@@ -257,6 +257,7 @@ class Simulation:
                            "initial_particles": s.particles,
                            "initial_fluid_mass": s.mass_initial,
                            "initial_energy": s.energy_initial})
+            self.writer.write_group("static", self.static_fields(), {})
             if self.probes.due(self.t):
                 self.probes.sample(self.fluid, self.t)
             self._write_snapshot()
@@ -364,11 +365,17 @@ class Simulation:
             "velocity": np.concatenate([f.vel[:n], w.vel[:nw]]),
             "density": np.concatenate([f.rho[:n], wall_rho]),
             "pressure": np.concatenate([self.evaluator.fluid_pressure(f), wall_p]),
-            "mass": np.concatenate([f.mass[:n], w.mass[:nw]]),
             "kind": np.concatenate([f.kind[:n], w.kind[:nw]]),
             "id": np.concatenate([f.ids[:n], w.ids[:nw]]),
             "build_position": np.concatenate(self.exchange.build_positions(f, w, self.walls_move)),
         }
+
+    def static_fields(self) -> dict:
+        """What does not change during the run, written once (``/static``)."""
+        f, w = self.fluid, self.walls
+        n, nw = f.n_owned, w.n_owned
+        return {"id": np.concatenate([f.ids[:n], w.ids[:nw]]),
+                "mass": np.concatenate([f.mass[:n], w.mass[:nw]])}
 
     def _write_snapshot(self) -> dict:
         if self.walls_move:
@@ -384,7 +391,18 @@ class Simulation:
                      dt_min=s.dt_min, dt_max=s.dt_max, fixed_ratio=self.fixed_ratio)
         if self.walls_move:
             attrs["wall_shift"] = self.lines.shifts(self.t)
-        self.writer.write(self.t, self.step, self.snapshot_fields(), attrs)
+        fields = self.snapshot_fields()
+        if self.case.output.precision == "single":
+            # float32 snapshots; what a restart needs, in full, in /restart
+            full = {k: fields[k] for k in ("id", "position", "velocity", "density",
+                                           "build_position")}
+            fields = {k: (v.astype(np.float32) if v.dtype == np.float64 else v)
+                      for k, v in fields.items() if k != "build_position"}
+            self.writer.write(self.t, self.step, fields, attrs)
+            self.writer.write_group("restart", full, dict(
+                attrs, time=self.t, step=self.step, snapshot=f"{self.writer.count - 1:06d}"))
+        else:
+            self.writer.write(self.t, self.step, fields, attrs)
         self._write_probes()
         self.summary.snapshots += 1
         self.last_snapshot_time = self.t

@@ -30,9 +30,11 @@ def test_layout_and_resolved_case(tmp_path, tmp_case):
         g = f["snapshots"][names[-1]]
         n = g["id"].shape[0]
         assert g["position"].shape == (n, 2) and g["velocity"].shape == (n, 2)
-        for k in ("density", "pressure", "mass", "kind"):
+        for k in ("density", "pressure", "kind"):
             assert g[k].shape == (n,)
         assert g["id"].dtype == np.int64 and g["kind"].dtype == np.int8
+        # the masses do not change: written once, by id
+        assert "mass" not in g and f["static"]["mass"].shape == f["static"]["id"].shape == (n,)
         assert "steps" in f["summary"].attrs
     np.testing.assert_allclose(read_times(out), [0.0, 0.005, 0.01], rtol=0, atol=1e-15)
     first, last = read_snapshot(out, 0), read_snapshot(out, -1)
@@ -73,3 +75,35 @@ def test_snapshots_readable_after_kill(tmp_path, tmp_case):
     for name in names[:-1]:
         snap = read_snapshot(out, name)
         assert np.isfinite(snap["position"]).all() and len(snap["id"]) > 0
+
+
+def test_single_precision_snapshots_and_their_restart(tmp_path):
+    # float32 snapshots, less than half the bytes; the latest state kept in
+    # double, so the run continues bit for bit from the last snapshot
+    from conftest import CASES
+    args = ["--set", "particles.dx=0.02", "--set", "output.interval=0.05"]
+    full, small = tmp_path / "full.h5", tmp_path / "small.h5"
+    assert run_cli(CASES / "dam_break.yaml", "--output", full, *args,
+                   "--set", "time.end=0.2").returncode == 0
+    r = run_cli(CASES / "dam_break.yaml", "--output", small, *args, "--set", "time.end=0.1",
+                "--set", "output.precision=single")
+    assert r.returncode == 0, r.stderr
+
+    def bytes_per_particle(path, name="000001"):
+        with h5py.File(path, "r") as f:
+            g = f["snapshots"][name]
+            return sum(g[k].id.get_storage_size() for k in g) / g["id"].shape[0]
+
+    assert bytes_per_particle(full) == 73.0 and bytes_per_particle(small) == 33.0
+    snap = read_snapshot(small, 1)
+    assert snap["position"].dtype == np.float32 and snap["mass"].dtype == np.float64
+    ref = read_snapshot(full, 1)
+    assert np.array_equal(snap["position"], ref["position"].astype(np.float32))
+    r = run_cli("--restart", small, "--from", "0", "--output", tmp_path / "x.h5",
+                "--set", "time.end=0.2")
+    assert r.returncode == 2 and "single precision" in r.stderr
+    r = run_cli("--restart", small, "--set", "time.end=0.2", "--set", "output.precision=double")
+    assert r.returncode == 0, r.stderr
+    for name in ("000003", "000004"):
+        a, b = read_snapshot(full, name), read_snapshot(small, name)
+        assert a["position"].tobytes() == b["position"].tobytes()

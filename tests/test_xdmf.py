@@ -43,7 +43,7 @@ def check_against_h5(h5, xdmf):
         assert got["points"].shape == (n, 3)
         assert np.array_equal(got["points"][:, :2], snap["position"])
         assert not got["points"][:, 2].any()
-        for field in ("velocity", "density", "pressure", "mass", "kind", "id"):
+        for field in ("velocity", "density", "pressure", "kind", "id"):
             values = got[field][:, :2] if field == "velocity" else got[field]
             assert np.array_equal(values, snap[field]), (name, field)
         assert "build_position" not in got

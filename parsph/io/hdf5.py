@@ -7,10 +7,14 @@ Layout::
     /walls                 attrs: the wall lines as set up: start (W, 2), end (W, 2),
                            normal (W, 2) into the water, name (W), motion (W) (-1:
                            fixed), crossing_depth (m behind a line that is through it)
+    /static                id, mass: what does not change during the run, once
+    /restart               (single precision only) the full-precision state of the
+                           latest snapshot, for a restart
     /snapshots/NNNNNN      attrs: time, step, and the budgets at that time;
                            wall_shift (W, 2), the walls' displacement, when walls move
         position (N, 2)  velocity (N, 2)  density (N)  pressure (N)
-        mass (N)         kind (N) int8    id (N) int64
+        kind (N) int8    id (N) int64     build_position (N, 2)
+                           (mass is in /static; readers put it back by id)
     /probes                time (K,) and one dataset (K,) per probe (attrs: kind,
                            at or x, unit), rewritten with every snapshot
     /summary               attrs: written once the run has ended (or was
@@ -140,8 +144,29 @@ class SnapshotWriter:
             raise _failure(self.path, f"snapshot {self.count:06d}", err, self.count) from None
 
     def _write(self, time: float, step: int, fields: dict, attrs: dict) -> None:
+        name = f"snapshots/{self.count:06d}"
+        total = self._write_group(name, fields, dict(attrs, time=time, step=step))
+        if self.comm.Get_rank() == 0:
+            shapes = {k: ((total,) + np.shape(fields[k])[1:], np.asarray(fields[k]).dtype)
+                      for k in fields}
+            self.entries.append(xdmf.entry(name.split("/")[-1], time, shapes))
+            xdmf.write_xdmf(self.path, entries=self.entries)
+        self.count += 1
+
+    def write_group(self, name: str, fields: dict, attrs: dict) -> None:
+        """Write (or replace) group ``name`` with this rank's rows of ``fields``
+        (``/static``, written once; ``/restart``, the latest full-precision state
+        of a run written in single precision)."""
+        try:
+            self._write_group(name, fields, attrs, replace=True)
+        except OSError as err:
+            raise _failure(self.path, f"/{name}", err, self.count) from None
+
+    def _write_group(self, name: str, fields: dict, attrs: dict, replace: bool = False) -> int:
+        """Every rank's rows of ``fields`` into contiguous slices of the group's
+        datasets; returns the total number of rows."""
         comm = self.comm
-        n_local = len(fields["id"])
+        n_local = len(next(iter(fields.values())))
         counts = comm.allgather(n_local)
         offset = sum(counts[: comm.Get_rank()])
         total = sum(counts)
@@ -150,12 +175,11 @@ class SnapshotWriter:
             if comm.Get_rank() == 0:
                 fields = {k: np.concatenate(v) for k, v in gathered.items()}
                 offset, n_local = 0, total
-        name = f"snapshots/{self.count:06d}"
         with self._open("a") as f:
             if f is not None:
+                if replace and name in f:
+                    del f[name]
                 grp = f.create_group(name)
-                grp.attrs["time"] = time
-                grp.attrs["step"] = step
                 for k, v in attrs.items():
                     grp.attrs[k] = v
                 # h5py skips the write of an empty selection, so a collective write
@@ -171,12 +195,7 @@ class SnapshotWriter:
                     elif n_local:
                         dset[offset:offset + n_local] = data
                 grp.attrs["complete"] = 1
-        if comm.Get_rank() == 0:
-            shapes = {k: ((total,) + np.shape(fields[k])[1:], np.asarray(fields[k]).dtype)
-                      for k in fields}
-            self.entries.append(xdmf.entry(name.split("/")[-1], time, shapes))
-            xdmf.write_xdmf(self.path, entries=self.entries)
-        self.count += 1
+        return total
 
     def mark(self, index: int, attrs: dict) -> None:
         """Add attributes to snapshot ``index`` (0-based) already written."""
@@ -263,11 +282,29 @@ def read_snapshot(path, name_or_index=-1, sort_by_id: bool = True) -> dict:
         out = {k: grp[k][...] for k in fields}
         out.update({k: grp.attrs[k] for k in grp.attrs})
         out["name"] = name
+        static = static_fields(f)
+    for k, table in static.items():
+        if k not in out:   # written once for the run: put back by id
+            out[k] = table[np.searchsorted(static["id"], out["id"])]
+            fields.append(k)
     if sort_by_id:
         order = np.argsort(out["id"], kind="stable")
         for k in fields:
             out[k] = out[k][order]
     return out
+
+
+#: What does not change during a run, written once in ``/static`` (rows by id).
+STATIC_FIELDS = ("id", "mass")
+
+
+def static_fields(f) -> dict:
+    """``/static`` of an open file, sorted by id ({} when there is none)."""
+    if "static" not in f:
+        return {}
+    data = {k: f["static"][k][...] for k in f["static"]}
+    order = np.argsort(data["id"], kind="stable")
+    return {k: v[order] for k, v in data.items()}
 
 
 def read_probes(path) -> dict:
