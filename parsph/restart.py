@@ -125,8 +125,15 @@ def read_state(path, index=None) -> RestartState:
                                     "needs (written by an older parsph?)")
             fields = {k: state[k][...] for k in ("id", "position", "velocity", "density",
                                                  "build_position")}
-            # kind and mass by id: from the snapshot, and from /static
+            if "fixed" in f:   # fixed walls written once
+                fixed = f["fixed"]
+                extra = {k: fixed[k][...] for k in ("id", "position", "velocity", "density")}
+                extra["build_position"] = extra["position"]
+                fields = {k: np.concatenate([fields[k], extra[k]]) for k in fields}
+            # kind and mass by id: from the snapshot (and /fixed), and from /static
             kind = dict(zip(grp["id"][...], grp["kind"][...]))
+            if "fixed" in f:
+                kind.update(zip(f["fixed"]["id"][...], f["fixed"]["kind"][...]))
             fields["kind"] = np.array([kind[i] for i in fields["id"]], dtype=np.int8)
             static = static_fields(f)
             if "mass" in state:
@@ -153,7 +160,7 @@ def copy_start(source, target, name: str, case_yaml: str) -> None:
         for k, v in src.attrs.items():
             dst.attrs[k] = v
         dst.attrs["case"] = case_yaml
-        for group in ("parameters", "walls", "static", "restart"):
+        for group in ("parameters", "walls", "static", "fixed", "restart"):
             if group in src:
                 src.copy(src[group], dst, group)
         dst.create_group("snapshots")

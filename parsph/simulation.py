@@ -142,6 +142,8 @@ class Simulation:
                            scene.method.crossing_text(par))
         self.probes = Probes(case.probes, par, self.comm)
         self.walls_move = self.lines.any_moving
+        # fixed walls whose written fields never change go once into /fixed
+        self.fixed_walls_once = not scene.method.wall_fields_vary
         self.wall_acceleration = scene.method.uses_wall_acceleration
         # a scene without moving walls never calls into wall motion
         self.stepper = PredictorCorrector(self.evaluator, refresh_halo=self.exchange.refresh,
@@ -258,6 +260,10 @@ class Simulation:
                            "initial_fluid_mass": s.mass_initial,
                            "initial_energy": s.energy_initial})
             self.writer.write_group("static", self.static_fields(), {})
+            if self.fixed_walls_once:
+                fixed = self._wall_rows(fixed=True)
+                fixed.pop("rows")
+                self.writer.write_group("fixed", fixed, {})
             if self.probes.due(self.t):
                 self.probes.sample(self.fluid, self.t)
             self._write_snapshot()
@@ -356,19 +362,36 @@ class Simulation:
         """This rank's owned particles, fluid then walls, as written."""
         f, w = self.fluid, self.walls
         n, nw = f.n_owned, w.n_owned
+        walls = self._wall_rows(fixed=False)
+        fluid_build, wall_build = self.exchange.build_positions(f, w, self.walls_move)
+        return {
+            "position": np.concatenate([f.pos[:n], walls["position"]]),
+            "velocity": np.concatenate([f.vel[:n], walls["velocity"]]),
+            "density": np.concatenate([f.rho[:n], walls["density"]]),
+            "pressure": np.concatenate([self.evaluator.fluid_pressure(f), walls["pressure"]]),
+            "kind": np.concatenate([f.kind[:n], walls["kind"]]),
+            "id": np.concatenate([f.ids[:n], walls["id"]]),
+            "build_position": np.concatenate([fluid_build, wall_build[walls["rows"]]]),
+        }
+
+    def _wall_rows(self, fixed: bool) -> dict:
+        """The owned wall particles written in the snapshots (``fixed`` False: all,
+        or only the moving ones when fixed walls are written once) or written
+        once (``fixed`` True)."""
+        w = self.walls
+        nw = w.n_owned
         if self.boundary is not None:
             wall_rho, wall_p = self.boundary.wall_fields()
         else:
             wall_rho, wall_p = w.rho[:nw], np.zeros(nw)
-        return {
-            "position": np.concatenate([f.pos[:n], w.pos[:nw]]),
-            "velocity": np.concatenate([f.vel[:n], w.vel[:nw]]),
-            "density": np.concatenate([f.rho[:n], wall_rho]),
-            "pressure": np.concatenate([self.evaluator.fluid_pressure(f), wall_p]),
-            "kind": np.concatenate([f.kind[:n], w.kind[:nw]]),
-            "id": np.concatenate([f.ids[:n], w.ids[:nw]]),
-            "build_position": np.concatenate(self.exchange.build_positions(f, w, self.walls_move)),
-        }
+        is_fixed = w.kind[:nw] == Kind.FIXED_WALL
+        if fixed:
+            rows = np.flatnonzero(is_fixed) if self.fixed_walls_once else np.zeros(0, int)
+        else:
+            rows = np.flatnonzero(~is_fixed) if self.fixed_walls_once else np.arange(nw)
+        return {"rows": rows, "position": w.pos[:nw][rows], "velocity": w.vel[:nw][rows],
+                "density": np.asarray(wall_rho)[rows], "pressure": np.asarray(wall_p)[rows],
+                "kind": w.kind[:nw][rows], "id": w.ids[:nw][rows]}
 
     def static_fields(self) -> dict:
         """What does not change during the run, written once (``/static``)."""

@@ -30,7 +30,7 @@ def main(argv=None) -> int:
     except (OSError, KeyError) as err:
         print(f"xdmf: {args.h5}: not a readable parsph output file ({err})", file=sys.stderr)
         return 2
-    out = write_xdmf(args.h5, args.out, entries)
+    out = write_xdmf(args.h5, args.out)
     if args.out and Path(args.out).resolve().parent != Path(args.h5).resolve().parent:
         print(f"xdmf: note: {out} refers to {Path(args.h5).name} by name; keep them together",
               file=sys.stderr)

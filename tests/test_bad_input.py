@@ -114,6 +114,7 @@ def test_full_disk_while_writing(tiny_disk, tmp_path):
     # room made (the file moved to a larger disk): the run continues from there
     moved = tmp_path / "moved.h5"
     shutil.copy(out, moved)
-    r = run_cli("--restart", moved, "--set", "time.end=0.15")
+    t_last = float(read_snapshot(moved, names[-1])["time"])
+    r = run_cli("--restart", moved, "--set", f"time.end={t_last + 0.05:.2f}")
     assert r.returncode == 0, r.stderr[-2000:]
-    assert len(snapshot_names(moved, complete_only=True)) == 16
+    assert len(snapshot_names(moved, complete_only=True)) == len(names) + 5

@@ -33,8 +33,12 @@ def test_layout_and_resolved_case(tmp_path, tmp_case):
         for k in ("density", "pressure", "kind"):
             assert g[k].shape == (n,)
         assert g["id"].dtype == np.int64 and g["kind"].dtype == np.int8
-        # the masses do not change: written once, by id
-        assert "mass" not in g and f["static"]["mass"].shape == f["static"]["id"].shape == (n,)
+        # the masses do not change: written once, by id; nor do the Lennard-Jones
+        # walls (kind 1 only in /fixed, once)
+        n_fixed = f["fixed"]["id"].shape[0]
+        assert n_fixed > 0 and (f["fixed"]["kind"][...] == 1).all() and (g["kind"][...] == 0).all()
+        assert "mass" not in g
+        assert f["static"]["mass"].shape == f["static"]["id"].shape == (n + n_fixed,)
         assert "steps" in f["summary"].attrs
     np.testing.assert_allclose(read_times(out), [0.0, 0.005, 0.01], rtol=0, atol=1e-15)
     first, last = read_snapshot(out, 0), read_snapshot(out, -1)
@@ -89,12 +93,12 @@ def test_single_precision_snapshots_and_their_restart(tmp_path):
                 "--set", "output.precision=single")
     assert r.returncode == 0, r.stderr
 
-    def bytes_per_particle(path, name="000001"):
+    def bytes_per_row(path, name="000001"):
         with h5py.File(path, "r") as f:
             g = f["snapshots"][name]
             return sum(g[k].id.get_storage_size() for k in g) / g["id"].shape[0]
 
-    assert bytes_per_particle(full) == 73.0 and bytes_per_particle(small) == 33.0
+    assert bytes_per_row(full) == 73.0 and bytes_per_row(small) == 33.0
     snap = read_snapshot(small, 1)
     assert snap["position"].dtype == np.float32 and snap["mass"].dtype == np.float64
     ref = read_snapshot(full, 1)

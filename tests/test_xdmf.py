@@ -11,8 +11,17 @@ vtk = pytest.importorskip("vtk")
 from vtk.util.numpy_support import vtk_to_numpy  # noqa: E402
 
 
+def _arrays(grid):
+    data = grid.GetPointData()
+    step = {"points": vtk_to_numpy(grid.GetPoints().GetData())}
+    for a in range(data.GetNumberOfArrays()):
+        step[data.GetArrayName(a)] = vtk_to_numpy(data.GetArray(a))
+    return step
+
+
 def read_with_vtk(path):
-    """{time: {'points': (N, 3), field: array}} of every time step of an XDMF file."""
+    """{time: {'points': (N, 3), field: array, 'fixed walls': {...}}} of every time
+    step of an XDMF file (the fixed walls, when they are a grid of their own)."""
     reader = vtk.vtkXdmfReader()
     reader.SetFileName(str(path))
     reader.UpdateInformation()
@@ -24,21 +33,32 @@ def read_with_vtk(path):
         reader.UpdateTimeStep(t)
         reader.Update()
         grid = reader.GetOutputDataObject(0)
-        data = grid.GetPointData()
-        step = {"points": vtk_to_numpy(grid.GetPoints().GetData())}
-        for a in range(data.GetNumberOfArrays()):
-            step[data.GetArrayName(a)] = vtk_to_numpy(data.GetArray(a))
+        if grid.IsA("vtkMultiBlockDataSet"):   # particles, then the fixed walls
+            step = _arrays(grid.GetBlock(0))
+            step["fixed walls"] = _arrays(grid.GetBlock(1))
+        else:
+            step = _arrays(grid)
         out[t] = step
     return out
 
 
-def check_against_h5(h5, xdmf):
+def check_against_h5(h5, xdmf, fixed_apart=False):
+    import h5py
     steps = read_with_vtk(xdmf)
     times = read_times(h5)
     assert sorted(steps) == pytest.approx(sorted(times), abs=0)
+    with h5py.File(h5, "r") as f:
+        fixed = ({k: f["fixed"][k][...] for k in f["fixed"]}
+                 if "fixed" in f and f["fixed"]["id"].shape[0] else None)
+    assert (fixed is not None) == fixed_apart
     for name, t in zip(snapshot_names(h5), times):
-        snap = read_snapshot(h5, name, sort_by_id=False)
+        with h5py.File(h5, "r") as f:   # the rows the index points to, as stored
+            snap = {k: f["snapshots"][name][k][...] for k in f["snapshots"][name]}
         got = steps[t]
+        if fixed is not None:
+            walls = got["fixed walls"]
+            assert np.array_equal(walls["points"][:, :2], fixed["position"])
+            assert np.array_equal(walls["kind"], fixed["kind"]) and (fixed["kind"] == 1).all()
         n = len(snap["id"])
         assert got["points"].shape == (n, 3)
         assert np.array_equal(got["points"][:, :2], snap["position"])
@@ -55,12 +75,15 @@ def test_every_run_writes_an_index_paraview_reads(tmp_path):
                 "--set", "time.end=0.05", "--set", "output.interval=0.01")
     assert r.returncode == 0, r.stderr
     assert (tmp_path / "db.xdmf").exists()
-    check_against_h5(out, tmp_path / "db.xdmf")
+    # Lennard-Jones walls do not change: written once, a grid of their own
+    check_against_h5(out, tmp_path / "db.xdmf", fixed_apart=True)
     # continued into the same file: the index grows with it
     r = run_cli("--restart", out, "--set", "time.end=0.08")
     assert r.returncode == 0, r.stderr
     assert len(read_with_vtk(tmp_path / "db.xdmf")) == len(snapshot_names(out)) == 9
-    check_against_h5(out, tmp_path / "db.xdmf")
+    check_against_h5(out, tmp_path / "db.xdmf", fixed_apart=True)
+    # the readers put the fixed walls back into every snapshot
+    assert (read_snapshot(out, -1)["kind"] == 1).sum() == (read_snapshot(out, 0)["kind"] == 1).sum() > 0
 
 
 def test_script_writes_the_index_for_an_existing_file(tmp_path):

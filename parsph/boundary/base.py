@@ -28,6 +28,9 @@ class BoundaryMethod:
     info = None
     #: the walls' motion must also set their acceleration (``walls.acc``)
     uses_wall_acceleration = False
+    #: the density and pressure written for wall particles change during the run
+    #: (if not, fixed walls are written once, not in every snapshot)
+    wall_fields_vary = False
 
     # ------------------------------------------------------------------ set-up
     @classmethod
@@ -108,6 +111,7 @@ class LayeredWalls(BoundaryMethod):
     """Walls of several layers of particles that take part in the SPH sums
     (dummy and dynamic walls): the layers, their mass, the halo and the lists
     they share."""
+    wall_fields_vary = True
 
     @classmethod
     def wall_points(cls, lines, par) -> list:

@@ -8,6 +8,9 @@ Layout::
                            normal (W, 2) into the water, name (W), motion (W) (-1:
                            fixed), crossing_depth (m behind a line that is through it)
     /static                id, mass: what does not change during the run, once
+    /fixed                 fixed wall particles whose fields never change (Lennard-Jones
+                           walls): id, position, velocity, density, pressure, kind, once;
+                           readers append them to every snapshot
     /restart               (single precision only) the full-precision state of the
                            latest snapshot, for a restart
     /snapshots/NNNNNN      attrs: time, step, and the budgets at that time;
@@ -95,11 +98,13 @@ class SnapshotWriter:
         #: what the XDMF index lists (kept here, so that it is written without
         #: opening the file while other ranks may be writing it)
         self.entries = []
+        self.fixed = {}   # {field: (shape, dtype)} of /fixed, for the index
         if append_after is not None:
             self.count = append_after + 1
             if comm.Get_rank() == 0:
                 self.entries = [e for e in xdmf.read_entries(self.path)
                                 if int(e[0]) <= append_after]
+                self.fixed = xdmf.read_fixed(self.path)
             comm.Barrier()
             with self._open("a") as f:
                 if f is not None:
@@ -150,7 +155,7 @@ class SnapshotWriter:
             shapes = {k: ((total,) + np.shape(fields[k])[1:], np.asarray(fields[k]).dtype)
                       for k in fields}
             self.entries.append(xdmf.entry(name.split("/")[-1], time, shapes))
-            xdmf.write_xdmf(self.path, entries=self.entries)
+            xdmf.write_xdmf(self.path, entries=self.entries, fixed=self.fixed)
         self.count += 1
 
     def write_group(self, name: str, fields: dict, attrs: dict) -> None:
@@ -158,9 +163,12 @@ class SnapshotWriter:
         (``/static``, written once; ``/restart``, the latest full-precision state
         of a run written in single precision)."""
         try:
-            self._write_group(name, fields, attrs, replace=True)
+            total = self._write_group(name, fields, attrs, replace=True)
         except OSError as err:
             raise _failure(self.path, f"/{name}", err, self.count) from None
+        if name == "fixed" and total:
+            self.fixed = {k: ((total,) + np.shape(v)[1:], np.asarray(v).dtype)
+                          for k, v in fields.items()}
 
     def _write_group(self, name: str, fields: dict, attrs: dict, replace: bool = False) -> int:
         """Every rank's rows of ``fields`` into contiguous slices of the group's
@@ -283,6 +291,11 @@ def read_snapshot(path, name_or_index=-1, sort_by_id: bool = True) -> dict:
         out.update({k: grp.attrs[k] for k in grp.attrs})
         out["name"] = name
         static = static_fields(f)
+        fixed = {k: f["fixed"][k][...] for k in f["fixed"]} if "fixed" in f else {}
+    if fixed:   # fixed walls written once: their rows after the snapshot's
+        fixed.setdefault("build_position", fixed["position"])
+        for k in fields:
+            out[k] = np.concatenate([out[k], fixed[k].astype(out[k].dtype)])
     for k, table in static.items():
         if k not in out:   # written once for the run: put back by id
             out[k] = table[np.searchsorted(static["id"], out["id"])]

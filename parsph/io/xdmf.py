@@ -4,7 +4,8 @@
 clouds, one per complete snapshot: the particles as a Polyvertex topology,
 their positions as XY geometry, and every field of the snapshot as a point
 attribute (vectors as 2-component vectors, the rest as scalars; the restart
-data are left out). The data
+data are left out). Fixed walls written once (``/fixed``) are a grid of
+their own beside the temporal collection. The data
 stay in the HDF5 file: the XDMF text only points to its datasets, by the file
 name relative to the XDMF file. The run rewrites it after every snapshot, so
 a running or stopped run can be opened; ``scripts/xdmf.py RUN.h5`` writes it
@@ -54,47 +55,62 @@ def read_entries(h5_path) -> list:
     return out
 
 
-def xdmf_text(h5_name: str, entries: list) -> str:
-    """The XDMF document for snapshot ``entries`` of the file named ``h5_name``."""
-    grids = []
-    for key, time, fields in entries:
-        n = fields["position"][0][0]
-        lines = [f'    <Grid Name="snapshot {key}" GridType="Uniform">',
-                 f'      <Time Value="{time!r}"/>',
-                 f'      <Topology TopologyType="Polyvertex" NumberOfElements="{n}"/>',
-                 '      <Geometry GeometryType="XY">',
-                 f'        {_item(h5_name, f"/snapshots/{key}/position", *fields["position"])}',
-                 '      </Geometry>']
-        for field in sorted(fields):
-            shape, dtype = fields[field]
-            if field in SKIP or len(shape) not in (1, 2) or shape[0] != n:
-                continue
-            kind = "Vector" if len(shape) == 2 else "Scalar"
-            lines += [f'      <Attribute Name={quoteattr(field)} AttributeType="{kind}" '
-                      f'Center="Node">',
-                      f'        {_item(h5_name, f"/snapshots/{key}/{field}", shape, dtype)}',
-                      '      </Attribute>']
-        lines.append("    </Grid>")
-        grids.append("\n".join(lines))
-    body = "\n".join(grids)
+def _grid(h5_name: str, label: str, group: str, fields: dict, time=None) -> str:
+    n = fields["position"][0][0]
+    lines = [f'    <Grid Name="{label}" GridType="Uniform">']
+    if time is not None:
+        lines.append(f'      <Time Value="{time!r}"/>')
+    lines += [f'      <Topology TopologyType="Polyvertex" NumberOfElements="{n}"/>',
+              '      <Geometry GeometryType="XY">',
+              f'        {_item(h5_name, f"{group}/position", *fields["position"])}',
+              '      </Geometry>']
+    for field in sorted(fields):
+        shape, dtype = fields[field]
+        if field in SKIP or len(shape) not in (1, 2) or shape[0] != n:
+            continue
+        kind = "Vector" if len(shape) == 2 else "Scalar"
+        lines += [f'      <Attribute Name={quoteattr(field)} AttributeType="{kind}" '
+                  f'Center="Node">',
+                  f'        {_item(h5_name, f"{group}/{field}", shape, dtype)}',
+                  '      </Attribute>']
+    lines.append("    </Grid>")
+    return "\n".join(lines)
+
+
+def xdmf_text(h5_name: str, entries: list, fixed: dict = None) -> str:
+    """The XDMF document for snapshot ``entries`` of the file named ``h5_name``;
+    ``fixed`` ({field: (shape, dtype)} of ``/fixed``), when the fixed walls are
+    written once, adds them as a grid of their own."""
+    body = "\n".join(_grid(h5_name, f"snapshot {key}", f"/snapshots/{key}", fields, time)
+                     for key, time, fields in entries)
+    walls = ("\n" + _grid(h5_name, "fixed walls", "/fixed", fixed)) if fixed else ""
     return ('<?xml version="1.0" ?>\n<!DOCTYPE Xdmf SYSTEM "Xdmf.dtd" []>\n'
             '<Xdmf Version="2.0">\n  <Domain>\n'
             '  <Grid Name="particles" GridType="Collection" CollectionType="Temporal">\n'
-            f"{body}\n  </Grid>\n  </Domain>\n</Xdmf>\n")
+            f"{body}\n  </Grid>{walls}\n  </Domain>\n</Xdmf>\n")
+
+
+def read_fixed(h5_path) -> dict:
+    """{field: (shape, dtype)} of a file's ``/fixed`` ({} without one)."""
+    with h5py.File(h5_path, "r") as f:
+        if "fixed" not in f or f["fixed"]["id"].shape[0] == 0:
+            return {}
+        return {k: (f["fixed"][k].shape, f["fixed"][k].dtype) for k in f["fixed"]}
 
 
 def xdmf_path(h5_path) -> Path:
     return Path(h5_path).with_suffix(".xdmf")
 
 
-def write_xdmf(h5_path, out=None, entries=None) -> Path:
+def write_xdmf(h5_path, out=None, entries=None, fixed=None) -> Path:
     """Write (atomically: a reader never sees half a file) the XDMF index of
-    ``h5_path``, from ``entries`` (default: read from the file); returns its
-    path (default: beside it, ``.xdmf``)."""
+    ``h5_path``, from ``entries`` and ``fixed`` (default: read from the file);
+    returns its path (default: beside it, ``.xdmf``)."""
     out = Path(out) if out is not None else xdmf_path(h5_path)
     if entries is None:
         entries = read_entries(h5_path)
+        fixed = read_fixed(h5_path)
     tmp = out.with_name(out.name + ".tmp")
-    tmp.write_text(xdmf_text(Path(h5_path).name, entries))
+    tmp.write_text(xdmf_text(Path(h5_path).name, entries, fixed))
     os.replace(tmp, out)
     return out
