@@ -361,7 +361,7 @@ class Simulation:
     def snapshot_fields(self) -> dict:
         """This rank's owned particles, fluid then walls, as written."""
         f, w = self.fluid, self.walls
-        n, nw = f.n_owned, w.n_owned
+        n = f.n_owned
         walls = self._wall_rows(fixed=False)
         fluid_build, wall_build = self.exchange.build_positions(f, w, self.walls_move)
         return {
