@@ -81,6 +81,28 @@ def test_dynamic_walls_bitwise(tmp_path):
     assert "rebalanced slabs" in r.stdout
 
 
+@pytest.mark.parametrize("ranks,case,sets", [
+    # with 3 and 4 ranks the middle ranks have neighbours on both sides: two-sided
+    # halos, migration both ways, and the slabs rebalanced as the water spreads
+    (4, "dam_break", ["particles.dx=0.01", "time.end=0.3", "output.interval=0.05"]),
+    (3, "sloshing", ["particles.dx=0.02", "time.end=0.2", "output.interval=0.05",
+                     "boundary.method=dynamic"]),
+])
+def test_three_and_four_ranks_bitwise(tmp_path, ranks, case, sets):
+    args = [CASES / f"{case}.yaml"]
+    for o in sets:
+        args += ["--set", o]
+    serial, parallel = tmp_path / "serial.h5", tmp_path / "parallel.h5"
+    r = run_cli(*args, "--output", serial)
+    assert r.returncode == 0, r.stderr
+    r = mpirun("-m", "parsph", *args, "--output", parallel, n=ranks, timeout=600)
+    assert r.returncode == 0, r.stderr
+    assert_identical(serial, parallel)
+    with h5py.File(parallel, "r") as f:
+        assert f.attrs["ranks"] == ranks
+        assert f["summary"].attrs["migrated"] > 0
+
+
 def test_moving_dummy_walls_bitwise(tmp_path):
     # the walls' acceleration travels with them through migration and halos
     # (a per-rank buffer once lost it when the halo changed size)
