@@ -117,6 +117,15 @@ def test_checks(tmp_path, check):
     r = mpirun(ROOT / "tests" / "mpi_checks.py", check, tmp_path / "out.h5", timeout=150)
     assert r.returncode == 0, r.stdout + r.stderr
     assert f"check {check} passed" in r.stdout
+    if check == "empty_rank":
+        # the one run of the independent-write path (a rank owning nothing): its
+        # file must hold the serial run's bits
+        serial = tmp_path / "serial.h5"
+        r = run_cli(CASES / "dam_break.yaml", "--output", serial, "--set", "particles.dx=0.01",
+                    "--set", "time.end=0.01", "--set", "output.interval=0.005",
+                    "--set", "parallel.rebalance=1e9")
+        assert r.returncode == 0, r.stderr
+        assert_identical(serial, tmp_path / "out.h5")
 
 
 def test_failure_on_one_rank_aborts_the_job(tmp_path):

@@ -11,7 +11,7 @@ import yaml
 
 from conftest import SMALL_TANK, run_cli
 from parsph import __version__
-from parsph.io import SNAPSHOT_FIELDS, read_snapshot, read_times, snapshot_names
+from parsph.io import RESTART_FIELDS, SNAPSHOT_FIELDS, read_snapshot, read_times, snapshot_names
 
 
 def test_layout_and_resolved_case(tmp_path, tmp_case):
@@ -75,10 +75,18 @@ def test_snapshots_readable_after_kill(tmp_path, tmp_case):
         if proc.poll() is None:
             proc.kill()
     names = snapshot_names(out)
-    assert len(names) >= 4
-    for name in names[:-1]:
+    complete = snapshot_names(out, complete_only=True)
+    assert len(complete) >= 4 and complete == names[:len(complete)]
+    # at most the one being written when the run was killed is incomplete
+    assert len(names) - len(complete) <= 1
+    first = read_snapshot(out, complete[0])
+    for name in complete:   # every snapshot that says it is complete, every field
         snap = read_snapshot(out, name)
-        assert np.isfinite(snap["position"]).all() and len(snap["id"]) > 0
+        n = len(first["id"])
+        for key in SNAPSHOT_FIELDS + RESTART_FIELDS:
+            assert len(snap[key]) == n, (name, key)
+            assert np.isfinite(snap[key].astype(float)).all(), (name, key)
+        assert np.array_equal(snap["id"], first["id"])
 
 
 def test_single_precision_snapshots_and_their_restart(tmp_path):
