@@ -175,7 +175,9 @@ def test_fixed_step_reports_how_close_the_flow_took_it_to_the_limit(tmp_path):
     r, out = run_guarded(tmp_path, "time.dt=0.00025")
     assert r.returncode == 0, r.stderr
     ratio = read_attrs(out, "summary")["fixed_dt_ratio"]
-    assert 0.25e-3 / 0.264e-3 < ratio < 2.0
+    # the README's figure: the flow takes the ratio to 1.33 (1.3288 measured; the
+    # bound at step 1 would be 0.947): a window of +-2% around it
+    assert 1.30 < ratio < 1.36
     assert "the fixed time step reached" in r.stdout
     r, out = run_guarded(tmp_path)
     assert math.isnan(read_attrs(out, "summary")["fixed_dt_ratio"])
