@@ -217,10 +217,14 @@ def test_wall_crossing_depth(boundary, depth, crossed):
 def test_dummy_walls_hold_the_dam_break_front(tmp_path):
     # with negative wall pressures clipped the thin front is not pulled into the
     # floor (unclipped, this run was stopped at t = 0.39 s, a particle 1 cm deep)
-    r, out = run_guarded(tmp_path, "boundary.method=dummy", "time.end=0.6")
+    # with the guard's wall check off, count from every snapshot the fluid
+    # beyond the first layer of wall particles (the guard's own check would make
+    # this follow from exit 0)
+    r, out = run_guarded(tmp_path, "boundary.method=dummy", "time.end=0.6",
+                         "guard.wall_crossing=false")
     assert r.returncode == 0, r.stderr
+    assert_no_fluid_beyond_the_first_layer(out)
     s = read_attrs(out, "summary")
-    assert s["closest_wall_approach"] > -0.5 * 0.02
     assert s["largest_density_deviation"] < 0.1   # 0.08 measured at this coarse dx
 
 
@@ -229,6 +233,16 @@ def test_dummy_walls_hold_a_moving_plate(tmp_path):
     # no tension across the wall it is not drawn into the plate
     out = tmp_path / "wm.h5"
     r = run_cli(CASES / "wave_maker.yaml", "--output", out, "--set", "particles.dx=0.01",
-                "--set", "time.end=0.32", "--set", "boundary.method=dummy")
+                "--set", "time.end=0.32", "--set", "boundary.method=dummy",
+                "--set", "guard.wall_crossing=false")
     assert r.returncode == 0, r.stderr
-    assert read_attrs(out, "summary")["closest_wall_approach"] > -0.5 * 0.01
+    assert_no_fluid_beyond_the_first_layer(out)   # the plate where its motion has it
+
+
+def assert_no_fluid_beyond_the_first_layer(out):
+    from parsph.analysis import penetrations
+    depth = read_attrs(out, "walls")["crossing_depth"]
+    assert depth > 0
+    names = snapshot_names(out)
+    assert len(names) > 10
+    assert [penetrations(out, n, depth) for n in names] == [0] * len(names)

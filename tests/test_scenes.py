@@ -42,14 +42,16 @@ def test_gravity_wave_splits_into_mirror_images(tmp_path_factory):
     path = run(tmp_path_factory, "gravity_wave", "particles.dx=0.01")
     r = analyse(path, t=0.55)
     print(r)
-    dx = 0.01
-    # the scene is symmetric about x = 1.5 m: the waves must be mirror images
-    assert abs(r["height_asymmetry"]) < 0.1 * dx
-    assert abs(r["position_asymmetry"]) <= dx
-    # they travel at the long-wave speed: above 0.85 sqrt(g h) (dispersion at 15
-    # particles per depth slows them) and below sqrt(g (h + a)) with 10% margin
+    # the scene is symmetric about x = 1.5 m: the waves must be mirror images. The
+    # run breaks the symmetry only by rounding (the sums run in cell and id order,
+    # which is not mirrored): measured 7e-9 m in height and 1e-16 m in position;
+    # bounds a dozen times those
+    assert abs(r["height_asymmetry"]) < 1e-7
+    assert abs(r["position_asymmetry"]) < 1e-9
+    # the crest speed, 1.143 m/s measured (6% below sqrt(g h) = 1.21 m/s: dispersion
+    # at 15 particles per depth), within the tracking's resolution, dx / 0.35 s
     for c in (r["speed_left"], r["speed_right"]):
-        assert 0.85 * r["sqrt_gh"] < c < 1.1 * r["sqrt_g_h_a"]
+        assert abs(c - 1.143) < 0.01 / 0.35
     assert_walls_hold(path)
 
 

@@ -26,10 +26,34 @@ def outcomes(tmp_path_factory):
     return done
 
 
+#: each quick case's outcome (and for a stopped run, the guard check that stopped
+#: it), and its largest |rho/rho0 - 1| as measured (2026-12-15), which must hold
+#: within 25%: a case that used to run and now stops, or stops for another
+#: reason, fails here
+EXPECTED = {
+    "c40": ("ran", None, 0.0104),
+    "lj_12_4": ("ran", None, 0.0907),
+    "quarter_r0": ("stopped", "guard.density_band", None),
+    "plate_2.5": ("stopped", "guard.max_speed", None),
+    "plate_2.5_c40": ("stopped", "guard.wall_crossing", None),
+    "plate_2.5_c40_D": ("ran", None, 0.14),
+    "slosh_10s": ("ran", None, 0.168),
+    "hump_2h": ("ran", None, 0.0189),
+    "dx_1.25mm": ("ran", None, 0.0249),
+    "dt_under": ("ran", None, 0.0716),
+    "dt_over": ("refused", "time.dt", None),
+}
+
+
 def test_no_case_fails(outcomes):
     for name, o in outcomes.items():
         assert o.ok, f"{name}: {o.status} {o.message} {o.checks}"
-        assert o.status in ("ran", "stopped", "refused")
+        status, phrase, deviation = EXPECTED[name]
+        assert o.status == status, f"{name}: {o.status} {o.message}"
+        if phrase:
+            assert phrase in o.message, f"{name}: {o.message}"
+        if deviation is not None:
+            assert abs(o.deviation / deviation - 1.0) < 0.25, (name, o.deviation)
 
 
 def test_runs_that_finish_pass_their_checks(outcomes):
