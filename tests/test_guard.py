@@ -130,6 +130,17 @@ def test_speed_limit(tmp_path):
     assert np.linalg.norm(last["velocity"][fluid], axis=1).max() <= 1.0
 
 
+def test_speed_limit_by_default_is_c0(tmp_path):
+    # guard.max_speed: auto is c0; with a sound-speed factor of 1.5 (c0 = 1.5
+    # sqrt(2 g 0.3) = 3.639 m/s) the dam-break front outruns it (the density band
+    # widened so that it does not stop the run first)
+    r, out = run_guarded(tmp_path, "physics.sound_speed_factor=1.5",
+                         "guard.density_band=0.9", "time.end=0.6")
+    msg, last = assert_stopped(r, out, "speed", "guard.max_speed = 3.639 m/s = c0")
+    fluid = last["kind"] == 0
+    assert np.linalg.norm(last["velocity"][fluid], axis=1).max() <= 3.639
+
+
 def test_wall_crossing(tmp_path):
     # a Lennard-Jones wall a thousand times too weak lets water through the floor
     r, out = run_guarded(tmp_path, "boundary.strength=0.005")
