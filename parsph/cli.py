@@ -125,10 +125,7 @@ def main(argv=None) -> int:
             _fail(str(err))
         return 2
     except GuardStop as stop:
-        if comm.Get_rank() == 0:
-            for line in stop.summary.lines():
-                print(line)
-            print(f"parsph: stopped by the guard at {stop}", file=sys.stderr)
+        _report(comm, stop.summary, f"parsph: stopped by the guard at {stop}")
         return 3
     except OutputError as err:
         kept = (f"snapshots 000000 to {err.complete - 1:06d} are complete" if err.complete
@@ -136,17 +133,21 @@ def main(argv=None) -> int:
         _fail(f"{err}; {kept}; make room and continue with: parsph --restart {sim.path}")
         return 4
     except Interrupted as stop:
-        if comm.Get_rank() == 0:
-            for line in stop.summary.lines():
-                print(line)
-            print(f"parsph: {stop}", file=sys.stderr)
+        _report(comm, stop.summary, f"parsph: {stop}")
         return 128 + stop.signum
     finally:
         _restore_signals(previous)
+    _report(comm, summary)
+    return 0
+
+
+def _report(comm, summary, stop_line=None) -> None:
+    """On rank 0: the summary on stdout, and why the run stopped on stderr."""
     if comm.Get_rank() == 0:
         for line in summary.lines():
             print(line)
-    return 0
+        if stop_line:
+            print(stop_line, file=sys.stderr)
 
 
 def _catch_signals(sim):

@@ -33,6 +33,16 @@ def stable_dt(par: Parameters, r: RateEvaluator, n_owned: int, cfl: float,
     return stepping.stable_dt(n_owned, par.h, r.acc, r.state, r.mu_max, cfl, force_factor)[0]
 
 
+def next_on_grid(t: float, interval: float) -> int:
+    """The index k + 1 of the first time (k + 1) interval after t on the grid of
+    multiples of ``interval``; t within 1e-9 interval of a grid time counts as
+    on it (the output times and the probe times)."""
+    k = round(t / interval)
+    if abs(t - k * interval) <= 1e-9 * interval:
+        return k + 1
+    return math.floor(t / interval) + 1
+
+
 def initial_dt_limit(par: Parameters, max_density: float, cfl: float, force_factor: float) -> float:
     """Stable step of the initial state, fluid at rest: the acoustic limit at the
     highest initial sound speed and the force limit of gravity."""

@@ -33,6 +33,7 @@ import math
 
 import numpy as np
 
+from .integrate import next_on_grid
 from .kernels.eos import tait_pressure
 from .kernels.smoothing import kernel_values
 
@@ -99,7 +100,7 @@ class Probes:
                     value = self._surface(self.columns[k - len(self.points)][1], xy, vol)
                 self.values[name].append(value)
         if self.interval > 0.0:
-            self.next_sample = math.floor(t / self.interval * (1.0 + 1e-12)) + 1
+            self.next_sample = next_on_grid(t, self.interval)
 
     def _weights(self, at, xy):
         r = np.hypot(xy[:, 0] - at[0], xy[:, 1] - at[1])
@@ -163,4 +164,4 @@ class Probes:
                 self.values[name] = list(tables[name][keep]) if name in tables else \
                     [math.nan] * len(self.times)
         if self.interval > 0.0:
-            self.next_sample = math.floor(t / self.interval * (1.0 + 1e-12)) + 1
+            self.next_sample = next_on_grid(t, self.interval)

@@ -20,10 +20,9 @@ from dataclasses import dataclass
 
 import h5py
 import numpy as np
-import yaml
 
-from .config import CaseError, apply_override, changed_keys, parse_case
-from .io.hdf5 import static_fields
+from .config import CaseError, apply_override, changed_keys, parse_case, parse_yaml
+from .io.hdf5 import group_rows
 
 #: Keys (dotted prefixes) a restart may change.
 MAY_CHANGE = ("time.end", "output.", "guard.", "parallel.")
@@ -69,7 +68,7 @@ def read_case(path):
         raise _refuse(path, "not a parsph output file (no case stored)")
     if isinstance(text, bytes):
         text = text.decode()
-    return yaml.safe_load(text)
+    return parse_yaml(text, f"--restart {path}: the stored case")
 
 
 def restart_case(path, overrides=()):
@@ -123,25 +122,15 @@ def read_state(path, index=None) -> RestartState:
             if missing:
                 raise _refuse(path, f"snapshot {name} lacks {missing[0]!r}, which a restart "
                                     "needs (written by an older parsph?)")
-            fields = {k: state[k][...] for k in ("id", "position", "velocity", "density",
-                                                 "build_position")}
-            if "fixed" in f:   # fixed walls written once
-                fixed = f["fixed"]
-                extra = {k: fixed[k][...] for k in ("id", "position", "velocity", "density")}
-                extra["build_position"] = extra["position"]
-                fields = {k: np.concatenate([fields[k], extra[k]]) for k in fields}
-            # kind and mass by id: from the snapshot (and /fixed), and from /static
-            kind = dict(zip(grp["id"][...], grp["kind"][...]))
-            if "fixed" in f:
-                kind.update(zip(f["fixed"]["id"][...], f["fixed"]["kind"][...]))
-            fields["kind"] = np.array([kind[i] for i in fields["id"]], dtype=np.int8)
-            static = static_fields(f)
-            if "mass" in state:
-                fields["mass"] = state["mass"][...]
-            elif static:
-                fields["mass"] = static["mass"][np.searchsorted(static["id"], fields["id"])]
-            else:
+            fields = group_rows(f, state, ("id", "position", "velocity", "density",
+                                           "build_position", "mass"))
+            if "mass" not in fields:
                 raise _refuse(path, "no particle masses (/static) in the file")
+            # kinds by id, from the snapshot (a /restart group has none)
+            kinds = group_rows(f, grp, ("id", "kind"))
+            by_id = np.argsort(kinds["id"], kind="stable")
+            fields["kind"] = kinds["kind"][by_id][np.searchsorted(kinds["id"][by_id],
+                                                                 fields["id"])]
             attrs = {k: grp.attrs[k] for k in grp.attrs}
             run = {k: f.attrs[k] for k in RUN_ATTRS}
             later = sum(1 for n in complete if n > name)

@@ -151,10 +151,10 @@ class Scene:
 BYTES_PER_PARTICLE = 700
 
 
-def check_size(case: CaseConfig, memory: float = None) -> None:
+def check_size(case: CaseConfig, par: Parameters = None, memory: float = None) -> None:
     """Refuse, before anything is allocated, a scene whose particles would not
     fit in this machine's memory (``memory`` bytes; default: all of it)."""
-    par = resolve_parameters(case)
+    par = par or resolve_parameters(case)
     fluid = 0.0
     for b in case.fluid:
         fluid += (math.floor((b.x[1] - b.x[0]) / par.dx + 1e-9)
@@ -172,11 +172,11 @@ def check_size(case: CaseConfig, memory: float = None) -> None:
 
 
 def build_scene(case: CaseConfig) -> Scene:
-    check_size(case)
     par = resolve_parameters(case)
+    check_size(case, par)
     method = boundary.method_class(case.boundary.method)
-    fluid = build_fluid(case, par)
     lines = wall_lines(case)
+    fluid = build_fluid(case, par, lines)
     walls = build_walls(lines, par, method, len(fluid), lambda x: water_surface(case, x))
     return Scene(par, fluid, walls, lines, removal_box(case, par), method)
 
@@ -220,15 +220,16 @@ def lattice(lo: float, hi: float, dx: float) -> np.ndarray:
     return lo + dx * (np.arange(n) + 0.5)
 
 
-def build_fluid(case: CaseConfig, par: Parameters, first_id: int = 0) -> ParticleSet:
-    """Water blocks on a square lattice, in hydrostatic balance.
+def build_fluid(case: CaseConfig, par: Parameters, lines: WallLines,
+                first_id: int = 0) -> ParticleSet:
+    """Water blocks on a square lattice, in hydrostatic balance, clear of the
+    wall ``lines``.
 
     The pressure at depth d below the local surface is rho0 g d; the density is
     its inverse Tait value, so that still water starts still. Each particle
     carries the volume dx^2: m = rho dx^2.
     """
     blocks = []
-    lines = wall_lines(case)
     clearance = case.particles.wall_clearance
     clearance = 0.5 * par.dx if clearance == AUTO else float(clearance)
     for k, b in enumerate(case.fluid):

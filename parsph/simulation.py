@@ -22,7 +22,7 @@ from . import config as cfg
 from .config import CaseConfig, CaseError
 from .evaluate import RateEvaluator
 from .guard import Guard, GuardStop, pick
-from .integrate import PredictorCorrector, initial_dt_limit, stable_dt
+from .integrate import PredictorCorrector, initial_dt_limit, next_on_grid, stable_dt
 from .io import SnapshotWriter, parallel_hdf5_available, read_probes
 from .kernels import budgets
 from .log import rank_zero
@@ -284,9 +284,7 @@ class Simulation:
         self.next_output = int(a["next_output"])
         if float(a.get("output_interval", self.interval)) != self.interval:
             # output.interval changed: the first output time after t on the new grid
-            k = round(self.t / self.interval)
-            close = abs(self.t - k * self.interval) <= 1e-9 * self.interval
-            self.next_output = k + 1 if close else math.floor(self.t / self.interval) + 1
+            self.next_output = next_on_grid(self.t, self.interval)
         self.fixed_ratio = float(a["fixed_ratio"])
         s.removed, s.mass_removed = int(a["removed_count"]), float(a["removed_mass"])
         s.dt_min, s.dt_max = float(a["dt_min"]), float(a["dt_max"])

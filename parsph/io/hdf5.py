@@ -37,6 +37,7 @@ the XDMF index beside it (:mod:`parsph.io.xdmf`).
 
 from __future__ import annotations
 
+import contextlib
 import shutil
 from pathlib import Path
 
@@ -143,29 +144,30 @@ class SnapshotWriter:
         every name in :data:`SNAPSHOT_FIELDS` and :data:`RESTART_FIELDS`); the
         snapshot is marked ``complete`` once all of it is written. Raises
         :class:`OutputError` when the file cannot be written."""
-        try:
-            self._write(time, step, fields, attrs)
-        except OSError as err:
-            raise _failure(self.path, f"snapshot {self.count:06d}", err, self.count) from None
-
-    def _write(self, time: float, step: int, fields: dict, attrs: dict) -> None:
         name = f"snapshots/{self.count:06d}"
-        total = self._write_group(name, fields, dict(attrs, time=time, step=step))
-        if self.comm.Get_rank() == 0:
-            shapes = {k: ((total,) + np.shape(fields[k])[1:], np.asarray(fields[k]).dtype)
-                      for k in fields}
-            self.entries.append(xdmf.entry(name.split("/")[-1], time, shapes))
-            xdmf.write_xdmf(self.path, entries=self.entries, fixed=self.fixed)
+        with self._writing(f"snapshot {self.count:06d}"):
+            total = self._write_group(name, fields, dict(attrs, time=time, step=step))
+            if self.comm.Get_rank() == 0:
+                shapes = {k: ((total,) + np.shape(fields[k])[1:], np.asarray(fields[k]).dtype)
+                          for k in fields}
+                self.entries.append(xdmf.entry(name.split("/")[-1], time, shapes))
+                xdmf.write_xdmf(self.path, entries=self.entries, fixed=self.fixed)
         self.count += 1
+
+    @contextlib.contextmanager
+    def _writing(self, what: str):
+        """Turn an OSError while writing ``what`` into an :class:`OutputError`."""
+        try:
+            yield
+        except OSError as err:
+            raise _failure(self.path, what, err, self.count) from None
 
     def write_group(self, name: str, fields: dict, attrs: dict) -> None:
         """Write (or replace) group ``name`` with this rank's rows of ``fields``
         (``/static``, written once; ``/restart``, the latest full-precision state
         of a run written in single precision)."""
-        try:
+        with self._writing(f"/{name}"):
             total = self._write_group(name, fields, attrs, replace=True)
-        except OSError as err:
-            raise _failure(self.path, f"/{name}", err, self.count) from None
         if name == "fixed" and total:
             self.fixed = {k: ((total,) + np.shape(v)[1:], np.asarray(v).dtype)
                           for k, v in fields.items()}
@@ -207,14 +209,7 @@ class SnapshotWriter:
 
     def mark(self, index: int, attrs: dict) -> None:
         """Add attributes to snapshot ``index`` (0-based) already written."""
-        try:
-            self._mark(index, attrs)
-        except OSError as err:
-            raise _failure(self.path, f"the marks of snapshot {index:06d}", err,
-                           self.count) from None
-
-    def _mark(self, index: int, attrs: dict) -> None:
-        with self._open("a") as f:
+        with self._writing(f"the marks of snapshot {index:06d}"), self._open("a") as f:
             if f is not None:
                 grp = f[f"snapshots/{index:06d}"]
                 for k, v in attrs.items():
@@ -224,7 +219,7 @@ class SnapshotWriter:
         """Replace ``/probes``: ``time`` (K,) and one dataset (K,) per probe, its
         kind, place and unit as attributes (every rank calls it with the same
         tables; rank 0 writes the values)."""
-        try:
+        with self._writing("the probes"):
             with self._open("a") as f:
                 if f is None:
                     return
@@ -237,17 +232,9 @@ class SnapshotWriter:
                         dset.attrs[k] = v
                     if self.comm.Get_rank() == 0 or not self.collective:
                         dset[...] = values
-        except OSError as err:
-            raise _failure(self.path, "the probes", err, self.count) from None
 
     def write_summary(self, attrs: dict) -> None:
-        try:
-            self._write_summary(attrs)
-        except OSError as err:
-            raise _failure(self.path, "the summary", err, self.count) from None
-
-    def _write_summary(self, attrs: dict) -> None:
-        with self._open("a") as f:
+        with self._writing("the summary"), self._open("a") as f:
             if f is not None:
                 grp = f.require_group("summary")
                 for k, v in attrs.items():
@@ -286,20 +273,10 @@ def read_snapshot(path, name_or_index=-1, sort_by_id: bool = True) -> dict:
         snaps = f["snapshots"]
         name = name_or_index if isinstance(name_or_index, str) else sorted(snaps)[name_or_index]
         grp = snaps[name]
-        fields = [k for k in SNAPSHOT_FIELDS + RESTART_FIELDS if k in grp]
-        out = {k: grp[k][...] for k in fields}
+        out = group_rows(f, grp, SNAPSHOT_FIELDS + RESTART_FIELDS)
+        fields = list(out)
         out.update({k: grp.attrs[k] for k in grp.attrs})
         out["name"] = name
-        static = static_fields(f)
-        fixed = {k: f["fixed"][k][...] for k in f["fixed"]} if "fixed" in f else {}
-    if fixed:   # fixed walls written once: their rows after the snapshot's
-        fixed.setdefault("build_position", fixed["position"])
-        for k in fields:
-            out[k] = np.concatenate([out[k], fixed[k].astype(out[k].dtype)])
-    for k, table in static.items():
-        if k not in out:   # written once for the run: put back by id
-            out[k] = table[np.searchsorted(static["id"], out["id"])]
-            fields.append(k)
     if sort_by_id:
         order = np.argsort(out["id"], kind="stable")
         for k in fields:
@@ -307,8 +284,22 @@ def read_snapshot(path, name_or_index=-1, sort_by_id: bool = True) -> dict:
     return out
 
 
-#: What does not change during a run, written once in ``/static`` (rows by id).
-STATIC_FIELDS = ("id", "mass")
+def group_rows(f, group, names) -> dict:
+    """The datasets ``names`` of a snapshot-like ``group`` of the open file ``f``,
+    rows as stored, with what was written once put back: the fixed walls of
+    ``/fixed`` appended (their ``build_position`` is their position), and the
+    masses from ``/static`` by id."""
+    out = {k: group[k][...] for k in names if k in group}
+    if "fixed" in f:
+        fixed = f["fixed"]
+        for k in list(out):
+            extra = fixed[k if k in fixed else "position"][...]
+            out[k] = np.concatenate([out[k], extra.astype(out[k].dtype)])
+    if "mass" in names and "mass" not in out:
+        static = static_fields(f)
+        if static:
+            out["mass"] = static["mass"][np.searchsorted(static["id"], out["id"])]
+    return out
 
 
 def static_fields(f) -> dict:
