@@ -54,14 +54,17 @@ class GuardStop(RuntimeError):
 
 @dataclass
 class Finding:
-    """What one rank found wrong at one step: ``code`` ranks the findings (the
-    smallest is reported when several ranks find something)."""
+    """What one rank found wrong at one step. When several ranks find something
+    the one reported has the smallest ``code`` (the most serious kind), then the
+    largest ``severity`` (how far past its limit: the same particle a serial run
+    names), then the lowest rank."""
     code: int
     text: str
+    severity: float = 0.0
     rank: int = 0
 
     def key(self):
-        return (self.code, self.rank)
+        return (self.code, -self.severity, self.rank)
 
 
 class Guard:
@@ -79,6 +82,7 @@ class Guard:
         self.max_speed = par.c0 if g.max_speed == cfg.AUTO else float(g.max_speed)
         self.max_speed_auto = g.max_speed == cfg.AUTO
         self.dt_floor = 0.01 * initial_dt if g.dt_floor == cfg.AUTO else float(g.dt_floor)
+        self.dt_floor_auto = g.dt_floor == cfg.AUTO
         self.outflow_fraction = g.outflow_per_step
         self.check_walls = g.wall_crossing and len(lines) > 0
         self.crossing_depth = crossing_depth
@@ -100,7 +104,9 @@ class Guard:
             self.largest_deviation = max(self.largest_deviation, deviation)
             self.largest_speed = max(self.largest_speed, speed)
         else:
-            return Finding(code, self._describe(code, fluid, i, value))
+            # value: the speed or the deviation (NaN for a non-finite value)
+            severity = 0.0 if code == kernels.NOT_FINITE else value
+            return Finding(code, self._describe(code, fluid, i, value), severity)
         if self.check_walls:
             starts, ends = self.lines.at(t)
             d, i, w = kernels.wall_clearance(n, fluid.pos, starts, ends, self.lines.normals)
@@ -108,7 +114,8 @@ class Guard:
             if d < -self.crossing_depth:
                 return Finding(WALL_CROSSING, (
                     f"fluid particle {fluid.ids[i]} at {_at(fluid.pos[i])} is {-d:.3g} m behind "
-                    f"wall {self.lines.names[w]!r}: {self.crossing_text} (guard.wall_crossing)"))
+                    f"wall {self.lines.names[w]!r}: {self.crossing_text} (guard.wall_crossing)"),
+                    -d)
         return None
 
     def _describe(self, code, fluid, i, value) -> str:
@@ -136,7 +143,7 @@ class Guard:
         return Finding(OUTFLOW, (
             f"{left} fluid particles left the domain in one step > guard.outflow_per_step "
             f"= {self.outflow_fraction:g} of the fluid (at most {limit}); the fastest, "
-            f"particle {fluid.ids[i]} at {_at(fluid.pos[i])}, at {speed:.4g} m/s"))
+            f"particle {fluid.ids[i]} at {_at(fluid.pos[i])}, at {speed:.4g} m/s"), speed)
 
     def dt_finding(self, fluid, evaluator, par, cfl, force_factor, dt: float) -> Finding | None:
         """The automatic step fell below the floor: name the particle that sets
@@ -149,11 +156,13 @@ class Guard:
         if i < 0 or local > dt:
             return None
         acc = float(np.hypot(*ev.acc[i]))
+        floor = f"{self.dt_floor:.3g} s" + (" = 1/100 of the starting step" if self.dt_floor_auto
+                                             else "")
         return Finding(DT_FLOOR, (
-            f"the time step fell to {dt:.3g} s < guard.dt_floor = {self.dt_floor:.3g} s, set by "
+            f"the time step fell to {dt:.3g} s < guard.dt_floor = {floor}, set by "
             f"fluid particle {fluid.ids[i]} at {_at(fluid.pos[i])} (acceleration {acc:.4g} "
             f"m/s^2, sound speed {ev.state[i, SOUND]:.4g} m/s, viscous rate "
-            f"{ev.mu_max[i]:.4g} m/s)"))
+            f"{ev.mu_max[i]:.4g} m/s)"), -local)
 
 
 def pick(findings: list) -> Finding:

@@ -442,12 +442,11 @@ class Simulation:
         n = f.n_owned
         finding = self.guard.inspect(f, self.t)
         (x0, x1), (y0, y1) = self.box
-        keep, out_mass = None, 0.0
-        if finding is None and budgets.count_outside(f.pos, n, x0, x1, y0, y1):
-            p = f.pos[:n]
-            keep = (p[:, 0] >= x0) & (p[:, 0] <= x1) & (p[:, 1] >= y0) & (p[:, 1] <= y1)
-            out_mass = float(f.mass[:n][~keep].sum())
-        out_local = 0 if keep is None else int(n - keep.sum())
+        keep, out_local, out_mass = np.empty(n, dtype=np.bool_), 0, 0.0
+        if finding is None:
+            out_local = budgets.mark_leaving(n, f.pos, f.vel, f.rho, x0, x1, y0, y1, keep)
+            if out_local:
+                out_mass = float(f.mass[:n][~keep].sum())
         trouble, out_count, out_mass, sigterm, sigint = total(
             self.comm, [finding is not None, out_local, out_mass, *self.signals])
         limit = self.guard.outflow_limit(self.summary.fluid_particles)
@@ -459,7 +458,7 @@ class Simulation:
         if out_count:
             self.summary.removed += int(out_count)
             self.summary.mass_removed += out_mass
-            if keep is not None:
+            if out_local:
                 f.keep_owned(keep)
             self.exchange.layout_changed = True
         if sigint or sigterm:   # acted on at the end of the step (after its snapshot)

@@ -43,3 +43,17 @@ fluid:
   - {x: [0.0, 0.2], y: [0.0, 0.2]}
 output: {interval: 0.005}
 """
+
+
+def fault_args(faults, *args):
+    """Arguments of ``tests/fault_injection.py``: the faults (FIELD:STEP:ID:VALUE),
+    then the command line's ARGS."""
+    return [ROOT / "tests" / "fault_injection.py", *faults, "--", *args]
+
+
+def run_faulty(faults, *args, timeout=600):
+    """``parsph ARGS`` in a subprocess with faults planted in its state."""
+    env = dict(os.environ)
+    env.setdefault("NUMBA_NUM_THREADS", "1")
+    return subprocess.run([sys.executable, *map(str, fault_args(faults, *args))],
+                          capture_output=True, text=True, timeout=timeout, env=env)

@@ -1,4 +1,4 @@
-"""Checks run inside ``mpirun -n 2`` by test_mpi.py: ``python mpi_checks.py NAME OUT``.
+"""Checks run inside ``mpirun -n 2`` (or 4) by test_mpi.py: ``python mpi_checks.py NAME OUT``.
 
 Each check raises on failure; the guard turns that into an abort of the job,
 so pytest sees a non-zero exit instead of a hang.
@@ -72,6 +72,22 @@ def empty_rank(out):
     assert summary.steps > 0
 
 
+def late_ranks(out):
+    """On 4 ranks, ranks 2 and 3 own no water at the start (slabs [0.35, 0.6] and
+    beyond 0.6 m, the column ends at 0.3 m) and the slabs stay put: the front
+    reaches them through a middle rank that owned nothing, by migration."""
+    assert COMM.Get_size() == 4
+    sim = dam_break(out, "time.end=0.3", "output.interval=0.05", "parallel.rebalance=1e9")
+    sim.exchange.dec.edges = np.array([-np.inf, 0.15, 0.35, 0.6, np.inf])
+    sim.exchange.layout_changed = True
+    sim.exchange.walls_ready = False
+    sim._rebuild()
+    rank = COMM.Get_rank()
+    assert (sim.fluid.n_owned == 0) == (rank >= 2), (rank, sim.fluid.n_owned)
+    sim.run()
+    assert sim.fluid.n_owned > 0, f"the front never reached rank {rank}"
+
+
 def failing_rank(out):
     """An exception on rank 1 only must abort both ranks."""
     if COMM.Get_rank() == 1:
@@ -102,7 +118,8 @@ def rebuild_decision(out):
     assert due, "each rank alone is below half the skin; together they are above it"
 
 
-CHECKS = {"rebuild_decision": rebuild_decision, "halo_exact": halo_exact, "empty_rank": empty_rank, "failing_rank": failing_rank}
+CHECKS = {"rebuild_decision": rebuild_decision, "halo_exact": halo_exact, "empty_rank": empty_rank,
+          "late_ranks": late_ranks, "failing_rank": failing_rank}
 
 if __name__ == "__main__":
     with abort_on_error(COMM):

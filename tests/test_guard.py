@@ -8,7 +8,7 @@ import h5py
 import numpy as np
 import pytest
 
-from conftest import CASES, run_cli
+from conftest import CASES, run_cli, run_faulty
 from parsph.io import read_attrs, read_snapshot, snapshot_names
 from parsph.kernels import health as kernels
 from parsph.kernels import stepping
@@ -160,6 +160,55 @@ def test_dt_floor(tmp_path):
     r, out = run_guarded(tmp_path, "guard.dt_floor=0.00025")
     msg, last = assert_stopped(r, out, "the time step fell to", "guard.dt_floor = 0.00025 s",
                                "set by fluid particle ")
+
+
+def test_dt_floor_by_default(tmp_path):
+    # guard.dt_floor: auto is 1/100 of the starting step (2.64e-4 s here); a
+    # Lennard-Jones wall 10^5 times too stiff throws the first layer of water back
+    # so hard that the force limit takes the step below it (the density band and
+    # the speed limit widened so that they do not stop the run first)
+    r, out = run_guarded(tmp_path, "boundary.strength=1e6", "guard.density_band=0.99",
+                         "guard.max_speed=1e9")
+    msg, last = assert_stopped(r, out, "the time step fell to",
+                               "guard.dt_floor = 2.64e-06 s = 1/100 of the starting step")
+    fell_to = float(re.search(r"fell to (\S+) s", msg).group(1))
+    assert fell_to < 2.64e-6
+
+
+def faulty_run(tmp_path, faults, *overrides):
+    out = tmp_path / "run.h5"
+    args = [DAM, "--output", out]
+    for o in QUICK + overrides:
+        args += ["--set", o]
+    return run_faulty(faults, *args), out
+
+
+def test_non_finite_value_stops_the_run(tmp_path):
+    # a velocity that turns NaN in step 10 (planted, as no stable setting of the
+    # model produces one before the density band trips)
+    r, out = faulty_run(tmp_path, ["velocity:10:30:nan"])
+    msg, last = assert_stopped(r, out, "step 10 from t = ", "fluid particle 30 at",
+                               "has a non-finite value: velocity (nan, nan)")
+    assert last["step"] == 9 and 30 in last["id"]
+
+
+def test_guard_off_removes_a_blown_up_particle(tmp_path):
+    # without the guard a non-finite particle leaves the run as outflow, counted,
+    # before it can spread NaN through its neighbours' sums
+    r, out = faulty_run(tmp_path, ["velocity:10:30:nan", "density:20:31:inf"],
+                        "guard.enabled=false")
+    assert r.returncode == 0, r.stderr
+    first, last = read_snapshot(out, 0), read_snapshot(out, -1)
+    assert last["time"] == pytest.approx(0.3)
+    assert last["removed_count"] == 2
+    assert 30 not in last["id"] and 31 not in last["id"]
+    for key in ("position", "velocity", "density"):
+        assert np.isfinite(last[key]).all(), key
+    fluid = first["kind"] == 0
+    lost = first["mass"][np.isin(first["id"], [30, 31])].sum()
+    kept = last["mass"][last["kind"] == 0].sum()
+    assert kept + lost == pytest.approx(first["mass"][fluid].sum(), rel=1e-12)
+    assert last["removed_mass"] == pytest.approx(lost, rel=1e-12)
 
 
 def test_guard_off_runs_to_the_end(tmp_path):

@@ -8,7 +8,7 @@ import h5py
 import numpy as np
 import pytest
 
-from conftest import CASES, ROOT, run_cli
+from conftest import CASES, ROOT, fault_args, run_cli, run_faulty
 from parsph import launch
 from parsph.io import read_snapshot, snapshot_names
 
@@ -112,18 +112,28 @@ def test_moving_dummy_walls_bitwise(tmp_path):
     assert_identical(serial, parallel)
 
 
-@pytest.mark.parametrize("check", ["halo_exact", "empty_rank", "rebuild_decision"])
+# the checks whose run must hold the serial run's bits: ranks, the run's settings
+SERIAL_TWIN = {
+    # the one run of the independent-write path (a rank owning nothing)
+    "empty_rank": (2, ["time.end=0.01", "output.interval=0.005"]),
+    # ranks that own nothing for a while, one of them between two others
+    "late_ranks": (4, ["time.end=0.3", "output.interval=0.05"]),
+}
+
+
+@pytest.mark.parametrize("check", ["halo_exact", "empty_rank", "late_ranks", "rebuild_decision"])
 def test_checks(tmp_path, check):
-    r = mpirun(ROOT / "tests" / "mpi_checks.py", check, tmp_path / "out.h5", timeout=150)
+    ranks, sets = SERIAL_TWIN.get(check, (2, []))
+    r = mpirun(ROOT / "tests" / "mpi_checks.py", check, tmp_path / "out.h5", n=ranks,
+               timeout=300)
     assert r.returncode == 0, r.stdout + r.stderr
     assert f"check {check} passed" in r.stdout
-    if check == "empty_rank":
-        # the one run of the independent-write path (a rank owning nothing): its
-        # file must hold the serial run's bits
+    if check in SERIAL_TWIN:
         serial = tmp_path / "serial.h5"
-        r = run_cli(CASES / "dam_break.yaml", "--output", serial, "--set", "particles.dx=0.01",
-                    "--set", "time.end=0.01", "--set", "output.interval=0.005",
-                    "--set", "parallel.rebalance=1e9")
+        args = [CASES / "dam_break.yaml", "--output", serial]
+        for o in ["particles.dx=0.01", "parallel.rebalance=1e9", *sets]:
+            args += ["--set", o]
+        r = run_cli(*args)
         assert r.returncode == 0, r.stderr
         assert_identical(serial, tmp_path / "out.h5")
 
@@ -174,6 +184,28 @@ def test_guard_stop_on_two_ranks_matches_serial(tmp_path):
     a, b = read_snapshot(serial, -1), read_snapshot(parallel, -1)
     assert a["last_good"] == b["last_good"] == 1
     assert_identical(serial, parallel)
+
+
+@pytest.mark.parametrize("faults,named", [
+    # particle 0 is at the left of the water column (rank 0), particle 14 at its
+    # right (rank 1); faults planted after step 10
+    (["density:10:0:1500", "density:10:14:1600"], "particle 14 at"),   # the larger deviation
+    (["density:10:0:1600", "density:10:14:1500"], "particle 0 at"),
+    (["density:10:0:1600", "velocity:10:14:nan"], "particle 14 at"),   # the more serious kind
+])
+def test_guard_names_what_a_serial_run_names(tmp_path, faults, named):
+    # several ranks find trouble in the same step: the one reported is the most
+    # serious kind, then the furthest past its limit, as a serial run reports it
+    args = [CASES / "dam_break.yaml", "--set", "particles.dx=0.02", "--set", "time.end=0.1"]
+    serial, parallel = tmp_path / "serial.h5", tmp_path / "parallel.h5"
+    r1 = run_faulty(faults, *args, "--output", serial)
+    r2 = mpirun(*fault_args(faults, *args, "--output", parallel), timeout=300)
+    assert r1.returncode == 3 and r2.returncode == 3, r1.stderr + r2.stderr
+    one = [ln for ln in r1.stderr.splitlines() if "stopped by the guard" in ln][0]
+    two = [ln for ln in r2.stderr.splitlines() if "stopped by the guard" in ln][0]
+    assert named in one
+    rank = "1" if "particle 14" in named else "0"
+    assert two.replace(f" on rank {rank}:", ":").replace(str(parallel), str(serial)) == one
 
 
 def test_outflow_counted_over_all_ranks(tmp_path):

@@ -25,13 +25,22 @@ def fluid_budget(n_owned, pos, vel, rho, mass, rho0, c0, gamma, gx, gy):
 
 
 @jit
-def count_outside(pos, n, x0, x1, y0, y1):
-    """Number of ``pos[:n]`` outside the box [x0, x1] x [y0, y1] (NaN counts as outside)."""
+def mark_leaving(n, pos, vel, rho, x0, x1, y0, y1, keep):
+    """Set ``keep[i]`` False for each of ``[0, n)`` that leaves the run: outside
+    the box [x0, x1] x [y0, y1], or with a non-finite position, velocity or
+    density (a particle that has blown up, in a run without the guard, would
+    poison its neighbours' sums at the next step). Returns how many leave."""
     k = 0
     for i in range(n):
         x = pos[i, 0]
         y = pos[i, 1]
-        if not (x >= x0 and x <= x1 and y >= y0 and y <= y1):
+        u = vel[i, 0]
+        v = vel[i, 1]
+        # NaN fails every comparison; x - x == 0 only for finite x
+        inside = x >= x0 and x <= x1 and y >= y0 and y <= y1
+        finite = u - u == 0.0 and v - v == 0.0 and rho[i] - rho[i] == 0.0
+        keep[i] = inside and finite
+        if not keep[i]:
             k += 1
     return k
 
