@@ -102,6 +102,8 @@ class WallLines:
 
     def at(self, t: float):
         """Wall ends ``(starts, ends)`` where their motions have them at time t."""
+        if not self.any_moving:
+            return self.starts, self.ends
         shift = self.shifts(t)
         return self.starts + shift, self.ends + shift
 

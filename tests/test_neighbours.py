@@ -40,6 +40,22 @@ def test_fluid_lists_equal_brute_force(name, pos, radius):
     assert len(expected) > 0
 
 
+def test_full_rows_keep_their_last_entry():
+    # a table exactly as wide as the longest row: the candidates looked at after
+    # a row is full must not land in its last slot (they once did, on a rank
+    # whose table had not grown past its longest row)
+    rng = np.random.default_rng(11)
+    pos = rng.uniform(0, 0.3, size=(500, 2))
+    ps = particle_set(pos)
+    vl = VerletList(0.03, 0.0, True, (0.0, 0.0), 0.03)
+    vl.build(ps, ps)
+    expected = listed_pairs(vl, len(pos))
+    vl.table = np.empty((len(pos), int(vl.count.max())), dtype=np.int64)
+    vl.build(ps, ps)
+    assert vl.table.shape[1] == vl.count.max()
+    assert listed_pairs(vl, len(pos)) == expected
+
+
 def test_rows_sorted_by_cell_then_id_whatever_the_array_order():
     rng = np.random.default_rng(3)
     pos = rng.uniform(0, 0.2, size=(400, 2))

@@ -16,4 +16,13 @@ jit = numba.njit(cache=True, error_model="numpy", fastmath=False)
 #: particles (each iteration writes only its own particle: gathers).
 jit_parallel = numba.njit(cache=True, error_model="numpy", fastmath=False, parallel=True)
 
+#: The pair loops: as ``jit_parallel``, and floating-point sums may be
+#: reassociated (and products fused), which lets LLVM split a particle's sum
+#: over its neighbours across SIMD lanes. The split depends only on the number
+#: of terms and their order, both fixed by the neighbour list, so the result is
+#: still a function of the particles' positions: serial = N ranks, bit for bit.
+#: No other fast-math licence (NaN and infinity keep their meaning).
+jit_simd = numba.njit(cache=True, error_model="numpy", fastmath={"reassoc", "contract"},
+                      parallel=True)
+
 prange = numba.prange

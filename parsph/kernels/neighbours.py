@@ -26,6 +26,7 @@ def build_lists(pos_q, n_q, ids_q, pos_s, ids_s, grid, radius, skip_same_id, cou
     build again with a wider table."""
     r2max = radius * radius
     width = table.shape[1]
+    not_same = not skip_same_id
     cell_start, cell_items = grid.start, grid.items
     ox, oy, inv_cell = grid.ox, grid.oy, grid.inv_cell
     kx0, ky0, nx, ny = grid.kx0, grid.ky0, grid.nx, grid.ny
@@ -45,10 +46,12 @@ def build_lists(pos_q, n_q, ids_q, pos_s, ids_s, grid, radius, skip_same_id, cou
                 j = cell_items[a]
                 dx = xi - pos_s[j, 0]
                 dy = yi - pos_s[j, 1]
-                if dx * dx + dy * dy < r2max and not (skip_same_id and ids_s[j] == own):
-                    if k < width:
-                        table[i, k] = j
-                    k += 1
+                # whether a candidate is kept is a coin toss for the branch
+                # predictor: write every candidate into the next free slot (a
+                # branch almost always taken), and move on only if it is kept
+                if k < width:
+                    table[i, k] = j
+                k += (dx * dx + dy * dy < r2max) & ((ids_s[j] != own) | not_same)
         count[i] = k
 
 
@@ -59,7 +62,14 @@ def max_displacement2(pos, pos_ref, n):
     for i in range(n):
         dx = pos[i, 0] - pos_ref[i, 0]
         dy = pos[i, 1] - pos_ref[i, 1]
-        d2 = dx * dx + dy * dy
-        if d2 > m:
-            m = d2
+        m = max(m, dx * dx + dy * dy)
+    return m
+
+
+@jit
+def max_speed2(vel, n):
+    """Largest squared speed of ``vel[:n]``."""
+    m = 0.0
+    for i in range(n):
+        m = max(m, vel[i, 0] * vel[i, 0] + vel[i, 1] * vel[i, 1])
     return m

@@ -33,7 +33,9 @@ y only).
 
 import math
 
-from . import jit_parallel, prange
+import numpy as np
+
+from . import jit_simd, prange
 from .smoothing import WENDLAND_C2
 from .state import MASS, P_RHO2, RHO, SOUND, VX, VY, X, Y
 
@@ -41,7 +43,13 @@ FLUID_PAIRS = 0
 WALL_PAIRS = 1
 
 
-@jit_parallel
+#: particles per block of the parallel loop (each block has its own scratch)
+BLOCK = 64
+#: columns of the scratch rows: one neighbour's values relative to i
+_DX, _DY, _DVX, _DVY, _MJ, _RHOJ, _PJ, _CJ = range(8)
+
+
+@jit_simd
 def pair_rates(n_owned, own, other, count, table, kern, visc, flow, mode, no_tension,
                drho_dt, acc, mu_max):
     """Continuity and momentum rates of ``own[0, n_owned)`` from the listed rows
@@ -53,13 +61,19 @@ def pair_rates(n_owned, own, other, count, table, kern, visc, flow, mode, no_ten
     FLUID_PAIRS the rates are set (gravity and diffusion included), with
     WALL_PAIRS they are added to.
 
-    The cubic-spline pair terms are written without branches on q (listed pairs
-    beyond 2h get f = 0), which the branch predictor cannot guess in a flow.
+    Two passes per particle, so that the arithmetic vectorises: the listed
+    neighbours within 2h are copied, in list order, into contiguous scratch
+    columns (one scratch per block of particles; the copy skips the skin's
+    pairs without a branch), then one loop over those columns takes the pair
+    terms and their sums, which ``jit_simd`` lets the compiler split over SIMD
+    lanes. The lanes and their
+    order depend on the list alone, so every rank sums a particle alike.
     """
     h = kern.h
     eta2 = kern.eta2
     inv_h = kern.inv_h
     grad_norm = kern.grad_norm
+    reach2 = 4.0 * h * h   # (2h)^2: the kernels' support
     wendland = kern.kind == WENDLAND_C2
     adding = mode == WALL_PAIRS
     diffusion = 0.0 if adding else flow.diffusion
@@ -69,64 +83,85 @@ def pair_rates(n_owned, own, other, count, table, kern, visc, flow, mode, no_ten
     alpha = visc.alpha
     beta = visc.beta
     with_viscosity = visc.on
-    for i in prange(n_owned):
-        if adding and count[i] == 0:
-            continue
-        xi = own[i, X]
-        yi = own[i, Y]
-        uxi = own[i, VX]
-        uyi = own[i, VY]
-        rhoi = own[i, RHO]
-        pi_term = own[i, P_RHO2]
-        if no_tension:
-            pi_term = max(pi_term, 0.0)
-        ci = own[i, SOUND]
-        sum_rho = 0.0
-        sum_diff = 0.0
-        ax = 0.0
-        ay = 0.0
-        mu_i = 0.0
-        for a in range(count[i]):
-            j = table[i, a]
-            dx = xi - other[j, X]
-            dy = yi - other[j, Y]
-            r2 = dx * dx + dy * dy
-            q = math.sqrt(r2) * inv_h
-            # grad_i W_ij = f r_ij, zero beyond 2h
-            t = max(2.0 - q, 0.0)
-            if wendland:
-                t2 = 0.5 * t
-                f = -5.0 * grad_norm * t2 * t2 * t2
+    width = max(table.shape[1], 1)
+    # particles in blocks, each with its own scratch (one allocation per block)
+    n_blocks = (n_owned + BLOCK - 1) // BLOCK
+    for b in prange(n_blocks):
+        s = np.empty((8, width))
+        for i in range(b * BLOCK, min((b + 1) * BLOCK, n_owned)):
+            if adding and count[i] == 0:
+                continue
+            xi = own[i, X]
+            yi = own[i, Y]
+            uxi = own[i, VX]
+            uyi = own[i, VY]
+            rhoi = own[i, RHO]
+            pi_term = own[i, P_RHO2]
+            if no_tension:
+                pi_term = max(pi_term, 0.0)
+            ci = own[i, SOUND]
+            k = 0
+            for a in range(count[i]):
+                j = table[i, a]
+                dx = xi - other[j, X]
+                dy = yi - other[j, Y]
+                s[_DX, k] = dx
+                s[_DY, k] = dy
+                s[_DVX, k] = uxi - other[j, VX]
+                s[_DVY, k] = uyi - other[j, VY]
+                s[_MJ, k] = other[j, MASS]
+                s[_RHOJ, k] = other[j, RHO]
+                s[_PJ, k] = other[j, P_RHO2]
+                s[_CJ, k] = other[j, SOUND]
+                k += dx * dx + dy * dy < reach2   # kept only within 2h
+            sum_rho = 0.0
+            sum_diff = 0.0
+            ax = 0.0
+            ay = 0.0
+            for a in range(k):
+                dx = s[_DX, a]
+                dy = s[_DY, a]
+                r2 = dx * dx + dy * dy
+                q = math.sqrt(r2) * inv_h
+                # grad_i W_ij = f r_ij (f = 0 at q = 2 exactly)
+                t = max(2.0 - q, 0.0)
+                if wendland:
+                    t2 = 0.5 * t
+                    f = -5.0 * grad_norm * t2 * t2 * t2
+                else:
+                    u = max(1.0 - q, 0.0)
+                    # (dW/dq) / q of the cubic spline, both pieces at once
+                    f = grad_norm * (2.0 * u * u - 0.5 * t * t) / max(q, 1e-12)
+                vdotr = s[_DVX, a] * dx + s[_DVY, a] * dy
+                mj = s[_MJ, a]
+                rhoj = s[_RHOJ, a]
+                sum_rho += mj * f * vdotr
+                if diffusion > 0.0:
+                    # (r_j - r_i) . grad_i W_ij / r^2 = -f
+                    excess = rhoj - rhoi + hydro * (gx * dx + gy * dy)
+                    sum_diff -= excess * f * mj / rhoj
+                mu = h * vdotr / (r2 + eta2)
+                coef = pi_term + s[_PJ, a]
+                if with_viscosity:
+                    m_neg = min(mu, 0.0)   # only approaching pairs are damped
+                    coef += (-alpha * (ci + s[_CJ, a]) * m_neg
+                             + 2.0 * beta * m_neg * m_neg) / (rhoi + rhoj)
+                coef *= mj * f
+                ax -= coef * dx
+                ay -= coef * dy
+                # |mu| kept for the maximum below: a max in this loop would stop
+                # the compiler from vectorising it
+                s[_DX, a] = abs(mu) if t > 0.0 else 0.0
+            mu_i = 0.0
+            for a in range(k):
+                mu_i = max(mu_i, s[_DX, a])
+            if adding:
+                drho_dt[i] += sum_rho
+                acc[i, 0] += ax
+                acc[i, 1] += ay
+                mu_max[i] = max(mu_max[i], mu_i)
             else:
-                u = max(1.0 - q, 0.0)
-                # (dW/dq) / q of the cubic spline, both pieces at once
-                f = grad_norm * (2.0 * u * u - 0.5 * t * t) / max(q, 1e-12)
-            vdotr = (uxi - other[j, VX]) * dx + (uyi - other[j, VY]) * dy
-            mj = other[j, MASS]
-            rhoj = other[j, RHO]
-            sum_rho += mj * f * vdotr
-            if diffusion > 0.0:
-                # (r_j - r_i) . grad_i W_ij / r^2 = -f
-                excess = rhoj - rhoi + hydro * (gx * dx + gy * dy)
-                sum_diff -= excess * f * mj / rhoj
-            mu = h * vdotr / (r2 + eta2)
-            if t > 0.0:
-                mu_i = max(mu_i, abs(mu))
-            coef = pi_term + other[j, P_RHO2]
-            if with_viscosity:
-                m_neg = min(mu, 0.0)   # only approaching pairs are damped
-                coef += (-alpha * (ci + other[j, SOUND]) * m_neg
-                         + 2.0 * beta * m_neg * m_neg) / (rhoi + rhoj)
-            coef *= mj * f
-            ax -= coef * dx
-            ay -= coef * dy
-        if adding:
-            drho_dt[i] += sum_rho
-            acc[i, 0] += ax
-            acc[i, 1] += ay
-            mu_max[i] = max(mu_max[i], mu_i)
-        else:
-            drho_dt[i] = sum_rho + diffusion * sum_diff
-            acc[i, 0] = ax + gx
-            acc[i, 1] = ay + gy
-            mu_max[i] = mu_i
+                drho_dt[i] = sum_rho + diffusion * sum_diff
+                acc[i, 0] = ax + gx
+                acc[i, 1] = ay + gy
+                mu_max[i] = mu_i

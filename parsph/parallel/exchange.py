@@ -79,7 +79,7 @@ class Exchange:
         if not local[0]:
             if n:
                 local[1] = np.sqrt(neighbours.max_displacement2(fluid.pos, self.pos_at_build, n))
-                local[2] = np.sqrt((fluid.vel[:n] ** 2).sum(axis=1).max())
+                local[2] = np.sqrt(neighbours.max_speed2(fluid.vel, n))
             if moving_walls is not None and len(moving_walls):
                 local[1] = max(local[1], np.sqrt(neighbours.max_displacement2(
                     moving_walls.pos, self.walls_at_build, len(moving_walls))))

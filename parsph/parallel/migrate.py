@@ -30,6 +30,10 @@ def migrate(particles: ParticleSet, decomposition) -> int:
     those that arrive; drops halo copies. Returns how many this rank sent."""
     comm = decomposition.cart
     n = particles.n_owned
+    if decomposition.isolated:   # one rank owns everything: nothing to send
+        if len(particles) > n:
+            particles.keep_owned(np.ones(n, dtype=bool))
+        return 0
     owner = decomposition.owner(particles.pos[:n, 0])
     leaving = owner != decomposition.rank
     sent = int(leaving.sum())
