@@ -234,9 +234,10 @@ class GuardConfig:
     outflow_per_step: float = number(
         0.01, "stop when more than this fraction of the initial fluid particles leaves the "
         "domain in one step", gt=0.0, le=1.0)
-    wall_crossing: bool = flag(True, "stop when a fluid particle is through a wall: behind "
-                               "its line (a row of particles on the line), or beyond its first "
-                               "layer of particles (walls of layers)")
+    wall_crossing: bool = flag(True, "stop when a fluid particle goes through a wall in a "
+                               "step: across its line (a row of particles on the line), or "
+                               "beyond its first layer of particles (walls of layers); water "
+                               "going round a wall's end is not stopped")
 
 
 @dataclass(frozen=True)

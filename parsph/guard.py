@@ -7,10 +7,12 @@ Checks (``guard:`` in the case file):
 - a fluid particle faster than ``guard.max_speed`` (default c0: a weakly
   compressible model is meaningless at Mach 1);
 - a density outside ``rho0 (1 +- guard.density_band)``;
-- a fluid particle through a wall: deeper behind its line than the boundary
-  method's crossing depth (0 for a row of particles on the line, the first
-  layer for walls of layers), within the wall's length, the wall where its
-  motion has it at that time;
+- a fluid particle through a wall: its path in the step, seen from the wall,
+  crossed the line the boundary method's crossing depth behind the wall's
+  line (0 for a row of particles on the line, the first layer for walls of
+  layers), within the wall's length; water that spilled round a wall's end
+  (over the top of an open tank's side) is behind the line but did not go
+  through it, and leaves as outflow when it falls out of the domain;
 - more than ``guard.outflow_per_step`` of the fluid leaving the domain in one
   step (a flow resolved at a stable step moves each particle a fraction of h
   per step, so only a thin sheet can leave at once; a burst is a blow-up);
@@ -93,8 +95,9 @@ class Guard:
         self.largest_speed = 0.0
         self.closest_approach = math.inf
 
-    def inspect(self, fluid, t: float) -> Finding | None:
-        """The owned fluid after a step that ended at time t; None if all is well."""
+    def inspect(self, fluid, t: float, pos_start, t_start: float) -> Finding | None:
+        """The owned fluid after a step from ``t_start`` (owned positions then:
+        ``pos_start``) to ``t``; None if all is well."""
         if not self.enabled:
             return None
         n = fluid.n_owned
@@ -109,13 +112,16 @@ class Guard:
             return Finding(code, self._describe(code, fluid, i, value), severity)
         if self.check_walls:
             starts, ends = self.lines.at(t)
-            d, i, w = kernels.wall_clearance(n, fluid.pos, starts, ends, self.lines.normals)
+            starts_then, ends_then = self.lines.at(t_start)
+            d, _, _, crossed, i, w = kernels.wall_passage(
+                n, pos_start, fluid.pos, starts_then, ends_then, starts, ends,
+                self.lines.normals, self.crossing_depth)
             self.closest_approach = min(self.closest_approach, d)
-            if d < -self.crossing_depth:
+            if i >= 0:
                 return Finding(WALL_CROSSING, (
-                    f"fluid particle {fluid.ids[i]} at {_at(fluid.pos[i])} is {-d:.3g} m behind "
-                    f"wall {self.lines.names[w]!r}: {self.crossing_text} (guard.wall_crossing)"),
-                    -d)
+                    f"fluid particle {fluid.ids[i]} at {_at(fluid.pos[i])} went through wall "
+                    f"{self.lines.names[w]!r} and is {crossed:.3g} m behind it: "
+                    f"{self.crossing_text} (guard.wall_crossing)"), crossed)
         return None
 
     def _describe(self, code, fluid, i, value) -> str:

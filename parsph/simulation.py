@@ -440,7 +440,7 @@ class Simulation:
         whole job stops at the last good state, or the outflow is removed."""
         f = self.fluid
         n = f.n_owned
-        finding = self.guard.inspect(f, self.t)
+        finding = self.guard.inspect(f, self.t, self.stepper.step_start[0], t_before)
         (x0, x1), (y0, y1) = self.box
         keep, out_local, out_mass = np.empty(n, dtype=np.bool_), 0, 0.0
         if finding is None:

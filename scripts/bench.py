@@ -13,6 +13,12 @@ scripts/results/bench.txt.
 ``--guard-cost`` instead times each resolution with the run guard on and off,
 alternately, three times each, and reports the ratio of the median loop times
 (scripts/results/guard_cost.txt with ``--record``).
+
+``--against DIR`` times this checkout against another one (for example
+``git worktree add /tmp/base COMMIT``), alternately, ``--repeat`` times each in
+fresh processes, and reports the fastest loop of each and their ratio: on a
+shared machine the ratio of runs made side by side is the figure that holds
+(scripts/results/bench_against.txt with ``--record``).
 """
 
 import argparse
@@ -36,7 +42,12 @@ def main():
     ap.add_argument("--record", action="store_true", help="write scripts/results/bench.txt")
     ap.add_argument("--guard-cost", action="store_true",
                     help="time the run guard: on and off, alternately, three times each")
+    ap.add_argument("--against", metavar="DIR", default=None,
+                    help="time this checkout against the one in DIR, alternately")
+    ap.add_argument("--repeat", type=int, default=5, help="runs of each checkout (--against)")
     args = ap.parse_args()
+    if args.against:
+        return against(args)
 
     cache = tempfile.mkdtemp(prefix="parsph-bench-cache-")
     os.environ["NUMBA_CACHE_DIR"] = cache        # before numba is imported: a cold compile
@@ -88,6 +99,49 @@ def main():
                      f"{s.wall_seconds:8.2f} {s.particle_steps_per_second / 1e6:12.3f} "
                      f"{all_rate / 1e6:10.3f}")
     _report(lines, "bench.txt" if args.record else None)
+
+
+# one run in a fresh process of the checkout on PYTHONPATH (its kernels warmed
+# up by a tiny run first): prints [loop seconds, steps, fluid particles]
+_ONE_RUN = """
+import json, sys, parsph
+case, out, sets = sys.argv[1], sys.argv[2], sys.argv[3:]
+fixed = ["output.overwrite=true", "output.progress=false"]
+parsph.run(case, sets + fixed + ["time.end=0.002", "output.interval=1"], output=out)
+s = parsph.run(case, sets + fixed, output=out)
+print(json.dumps([s.wall_seconds - s.first_step_seconds, s.steps, s.fluid_particles]))
+"""
+
+
+def against(args):
+    import json
+    import subprocess
+    here, there = ROOT, Path(args.against).resolve()
+    case = ROOT / "cases" / "dam_break.yaml"
+    out = Path(tempfile.mkdtemp(prefix="parsph-bench-")) / "bench.h5"
+    lines = [f"# parsph dam-break benchmark against {there}, {time.strftime('%Y-%m-%d')}, "
+             f"NUMBA_NUM_THREADS={os.environ.get('NUMBA_NUM_THREADS', '(numba default)')}, "
+             f"{args.end:g} s simulated, {args.repeat} runs each, alternately; fastest loop",
+             f"{'dx':>8} {'fluid':>7} {'steps':>6} {'this_s':>8} {'that_s':>8} "
+             f"{'this/that':>9} {'M/s this':>9} {'M/s that':>9}"]
+    for dx in args.dx:
+        sets = [f"time.end={args.end}", f"particles.dx={dx}", f"output.interval={args.end}"]
+        if args.boundary:
+            sets.append(f"boundary.method={args.boundary}")
+        best = {}
+        for _ in range(args.repeat):
+            for name, checkout in (("this", here), ("that", there)):
+                env = dict(os.environ, PYTHONPATH=str(checkout))
+                r = subprocess.run([sys.executable, "-c", _ONE_RUN, str(case), str(out), *sets],
+                                   cwd=checkout, env=env, capture_output=True, text=True)
+                if r.returncode != 0:
+                    sys.exit(f"{checkout}: run failed:\n{r.stderr}")
+                loop, steps, fluid = json.loads(r.stdout.strip().splitlines()[-1])
+                best[name] = min(best.get(name, (float("inf"),))[0], loop), steps, fluid
+        (a, steps, fluid), (b, steps_b, _) = best["this"], best["that"]
+        lines.append(f"{dx:8.5f} {fluid:7d} {steps:6d} {a:8.2f} {b:8.2f} {a / b:9.3f} "
+                     f"{fluid * steps / a / 1e6:9.3f} {fluid * steps_b / b / 1e6:9.3f}")
+    _report(lines, "bench_against.txt" if args.record else None)
 
 
 def _report(lines, record):

@@ -57,6 +57,47 @@ def test_wall_clearance_signed_and_within_length():
     assert (d, i, w) == (math.inf, -1, -1)
 
 
+# a tank's left wall, 0.5 m high, water on the right (normal +x), and its floor
+TANK = (np.array([[0.0, 0.0], [0.0, 0.0]]), np.array([[0.0, 0.5], [1.0, 0.0]]),
+        np.array([[1.0, 0.0], [0.0, 1.0]]))
+
+
+@pytest.mark.parametrize("start,end,depth,crossed", [
+    ((0.01, 0.2), (-0.002, 0.2), 0.0, 0.002),     # through the wall
+    ((0.01, 0.2), (-0.002, 0.2), 0.003, 0.0),     # within the allowed depth
+    ((0.01, 0.2), (-0.004, 0.2), 0.003, 0.004),   # past it
+    ((0.002, 0.002), (-0.003, -0.003), 0.002, 0.003),   # out through the corner
+    ((-0.01, 0.51), (-0.01, 0.49), 0.0, 0.0),     # spilled water falling outside
+    ((-0.01, 0.3), (-0.02, 0.2), 0.0, 0.0),       # ... and further down
+    ((0.01, 0.52), (-0.01, 0.49), 0.0, 0.0),      # over the top and down in one step
+])
+def test_wall_passage_tells_a_crossing_from_spill_over(start, end, depth, crossed):
+    starts, ends, normals = TANK
+    p0, p1 = np.array([start]), np.array([end])
+    *_, found, i, w = kernels.wall_passage(1, p0, p1, starts, ends, starts, ends, normals, depth)
+    assert found == pytest.approx(crossed)
+    assert (i >= 0) == (crossed > 0)
+    if crossed:
+        assert w in (0, 1)
+
+
+def test_wall_passage_in_the_frame_of_a_moving_wall():
+    # a plate at x = 0 moves right by 3 mm in the step: water 1 mm in front of it
+    # that moves 1 mm is overtaken (1 mm behind the plate at the end); water that
+    # moves 4 mm stays in front
+    starts, ends, normals = (a[:1] for a in TANK)
+    shift = np.array([0.003, 0.0])
+    p0 = np.array([[0.001, 0.2], [0.001, 0.3]])
+    p1 = np.array([[0.002, 0.2], [0.005, 0.3]])
+    clear, _, _, found, i, w = kernels.wall_passage(2, p0, p1, starts, ends, starts + shift,
+                                                    ends + shift, normals, 0.0)
+    assert (i, w) == (0, 0) and found == pytest.approx(0.001)
+    assert clear == pytest.approx(-0.001)
+    # seen from the fixed frame the same particle did not cross x = 0
+    *_, i, _ = kernels.wall_passage(2, p0, p1, starts, ends, starts, ends, normals, 0.0)
+    assert i == -1
+
+
 def test_stable_step_names_the_particle_that_sets_it():
     rng = np.random.default_rng(1)
     n = 50
@@ -144,8 +185,8 @@ def test_speed_limit_by_default_is_c0(tmp_path):
 def test_wall_crossing(tmp_path):
     # a Lennard-Jones wall a thousand times too weak lets water through the floor
     r, out = run_guarded(tmp_path, "boundary.strength=0.005")
-    msg, last = assert_stopped(r, out, "behind wall '", "guard.wall_crossing")
-    assert "behind wall 'floor'" in msg or "behind wall 'left wall'" in msg
+    msg, last = assert_stopped(r, out, "went through wall '", "guard.wall_crossing")
+    assert "through wall 'floor'" in msg or "through wall 'left wall'" in msg
     fluid = last["position"][last["kind"] == 0]
     assert fluid[:, 1].min() >= 0.0 and fluid[:, 0].min() >= 0.0
 
@@ -265,12 +306,13 @@ def test_wall_crossing_depth(boundary, depth, crossed):
     from parsph.particles import ParticleSet
     guard, par = _guard_for(boundary)
     pos = np.array([[0.5, 0.1], [0.8, -depth]])
+    start = np.array([[0.5, 0.1], [0.8, 0.002]])     # particle 8 came from the water side
     fluid = ParticleSet(pos, np.zeros_like(pos), np.full(2, 1000.0), np.ones(2),
                         np.array([7, 8]), np.zeros(2, dtype=np.int8))
-    found = guard.inspect(fluid, 0.0)
+    found = guard.inspect(fluid, 0.0, start, 0.0)
     assert (found is not None) == crossed
     if crossed:
-        assert "fluid particle 8" in found.text and "behind wall 'floor'" in found.text
+        assert "fluid particle 8" in found.text and "through wall 'floor'" in found.text
     assert guard.closest_approach == pytest.approx(-depth)
 
 

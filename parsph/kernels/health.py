@@ -58,29 +58,67 @@ def wall_clearance(n_owned, pos, starts, ends, normals):
     particles whose foot lies within the wall's length: positive on the water
     side, negative behind the wall. Returns ``(distance, particle, wall)``;
     ``(inf, -1, -1)`` when no particle is over any wall."""
+    return wall_passage(n_owned, pos, pos, starts, ends, starts, ends, normals, math.inf)[:3]
+
+
+@jit
+def wall_passage(n_owned, pos_start, pos, starts_then, ends_then, starts, ends, normals,
+                 depth):
+    """What the owned particles did to the wall lines in one step, from
+    ``pos_start`` (the walls at ``starts_then, ends_then``) to ``pos`` (the
+    walls at ``starts, ends``; walls only translate).
+
+    Only particles that started the step no deeper than ``depth`` behind a
+    line count for it (water that went round a wall's end, over the top of an
+    open tank's side, is behind the line but never went through it). Returns
+    ``(clearance, particle, wall, crossed, crossing particle, crossing wall)``:
+    the smallest signed distance to a line at the end of the step over those
+    particles whose foot lies within the line's length (as
+    :func:`wall_clearance`), and the deepest of them whose path, in the wall's
+    frame, crossed the line moved ``depth`` to its dry side within the line's
+    length (extended by ``depth`` at both ends, so that a corner is closed):
+    ``crossed`` is how far behind the line it ended (0 and -1 when none)."""
     best = math.inf
     best_i = -1
     best_w = -1
+    crossed = 0.0
+    cross_i = -1
+    cross_w = -1
     for w in range(starts.shape[0]):
         ax = starts[w, 0]
         ay = starts[w, 1]
+        bx = starts_then[w, 0]
+        by = starts_then[w, 1]
         tx = ends[w, 0] - ax
         ty = ends[w, 1] - ay
         length2 = tx * tx + ty * ty
+        reach = depth * math.sqrt(length2)   # depth, in units of the projection
         nx = normals[w, 0]
         ny = normals[w, 1]
         for i in range(n_owned):
+            rx0 = pos_start[i, 0] - bx
+            ry0 = pos_start[i, 1] - by
+            d0 = rx0 * nx + ry0 * ny
+            if d0 < -depth:
+                continue
             rx = pos[i, 0] - ax
             ry = pos[i, 1] - ay
             along = rx * tx + ry * ty
-            if along < 0.0 or along > length2:
-                continue
             d = rx * nx + ry * ny
-            if d < best:
+            if along >= 0.0 and along <= length2 and d < best:
                 best = d
                 best_i = i
                 best_w = w
-    return best, best_i, best_w
+            if d < -depth:
+                # where the path meets the moved line, as a projection on the wall
+                s = (d0 + depth) / (d0 - d)
+                along0 = rx0 * tx + ry0 * ty
+                at = along0 + s * (along - along0)
+                if at >= -reach and at <= length2 + reach and -d > crossed:
+                    crossed = -d
+                    cross_i = i
+                    cross_w = w
+    return best, best_i, best_w, crossed, cross_i, cross_w
 
 
 @jit
