@@ -10,6 +10,19 @@
 #
 # At dx = 2.5 mm (24 000 particles) the paper's fixed dt = 1e-4 s is past the
 # acoustic limit (0.25 h / c0 = 4.7e-5 s, c0 = 10 sqrt(2 g 0.15)), so dt is auto.
+#
+# Not the paper's settings: c0 = 15 sqrt(2 g 0.15) = 25.7 m/s (the paper's rule
+# gives 17.2 m/s) and density diffusion 0.1 (delta-SPH). The colliding waves and
+# the jets up the walls reach 6-9 m/s, Mach 0.4-0.5 at the paper's c0, and
+# compress the water where they meet: at dx = 5 mm the paper's settings were
+# stopped by the guard at t = 1.54 s (1302 kg/m^3 mid-tank), with diffusion
+# alone at 4.48 s; with both, the run reached 5 s with at most 15.5% density
+# deviation (c0 = 20 sqrt(2 g 0.15): 12.6%). The cost: 1.5 times the steps.
+# Not yet enough at this file's dx = 2.5 mm: run to 5 s on 2 ranks, the guard
+# stopped it at t = 1.80 s (1307 kg/m^3 at x = 0.60 m, y = 0.08 m; the finer
+# run's fastest particles reached 12.7 m/s). The main job's 1 s is not affected.
+# The paper's settings: --set physics.sound_speed_factor=10
+#                       --set physics.density_diffusion=0
 name: sloshing
 time:
   end: 1.0
@@ -18,6 +31,8 @@ particles:
   dx: 0.0025
 physics:
   alpha: 0.01
+  sound_speed_factor: 15.0
+  density_diffusion: 0.1
 walls:
   - {name: floor, start: [0.0, 0.0], end: [1.0, 0.0], motion: tank}
   - {name: left wall, start: [0.0, 0.0], end: [0.0, 0.5], motion: tank}

@@ -49,8 +49,11 @@ def run(args, ranks: int = 1, timeout: float = None, env=None, oversubscribe: bo
     timeout the whole job (mpirun and every rank: its own process group) is
     killed and ``returncode`` is None."""
     cmd = command(args, ranks, oversubscribe=oversubscribe)
+    env = environment(env)
+    if not oversubscribe:
+        env["OMPI_MCA_rmaps_base_oversubscribe"] = "0"
     proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
-                            env=environment(env), start_new_session=True, cwd=cwd)
+                            env=env, start_new_session=True, cwd=cwd)
     try:
         out, err = proc.communicate(timeout=timeout)
         return subprocess.CompletedProcess(cmd, proc.returncode, out, err)

@@ -191,6 +191,41 @@ def test_wall_crossing(tmp_path):
     assert fluid[:, 1].min() >= 0.0 and fluid[:, 0].min() >= 0.0
 
 
+WEIR = """
+name: weir
+time: {end: 0.8, dt: auto}
+particles: {dx: 0.01}
+walls:
+  - {name: floor, start: [0.0, 0.0], end: [1.5, 0.0]}
+  - {name: left wall, start: [0.0, 0.0], end: [0.0, 0.5]}
+  - {name: weir, start: [0.7, 0.0], end: [0.7, 0.06]}
+fluid:
+  - {name: column, x: [0.0, 0.3], y: [0.0, 0.3]}
+domain: {x: [-0.05, 1.5], y: [-0.05, .inf]}
+output: {interval: 0.05}
+"""
+
+
+def test_water_over_a_weir_is_not_a_wall_crossing(tmp_case, tmp_path):
+    # the surge goes over a 6 cm weir and runs on along the floor behind it,
+    # behind the weir's line and within its height: it went round the weir's
+    # end, not through it (the guard once stopped this run at t = 0.54 s)
+    out = tmp_path / "weir.h5"
+    r = run_cli(tmp_case(WEIR), "--output", out)
+    assert r.returncode == 0, r.stderr
+    names = snapshot_names(out)
+    def beyond(snap):
+        return int((snap["position"][snap["kind"] == 0, 0] > 0.72).sum())
+    beyond = [beyond(read_snapshot(out, n)) for n in names]
+    assert beyond[0] == 0
+    assert max(beyond) > 20
+    last = read_snapshot(out, -1)
+    fluid = last["kind"] == 0
+    assert (last["position"][fluid, 1] >= 0.0).all()    # none through the floor
+    assert last["removed_mass"] + last["mass"][fluid].sum() == pytest.approx(
+        read_snapshot(out, 0)["mass"][read_snapshot(out, 0)["kind"] == 0].sum(), rel=1e-12)
+
+
 def test_outflow_burst(tmp_path):
     r, out = run_guarded(tmp_path, "domain.x=[-0.05,0.6]", "guard.outflow_per_step=0.001")
     assert_stopped(r, out, "left the domain in one step", "guard.outflow_per_step = 0.001",

@@ -7,6 +7,8 @@ import numpy as np
 import pytest
 
 from conftest import CASES, ROOT, run_cli
+from parsph import launch
+from parsph.io import read_attrs
 from parsph.analysis import penetrations
 from parsph.io import read_snapshot, snapshot_names
 
@@ -123,3 +125,18 @@ def test_sloshing_at_2hz_runs_5s(tmp_path_factory):
     # the forcing raises the water at the walls well above the still level
     assert np.nanmax(eta) > 0.2
     assert_walls_hold(path)
+
+
+def test_sloshing_defaults_hold_at_5mm_past_the_papers_stop(tmp_path):
+    # the headline scene at dx = 5 mm with its defaults (c0 = 15 sqrt(2 g h),
+    # density diffusion 0.1), on 2 ranks: with the paper's c0 and no diffusion
+    # the guard stopped it at t = 1.54 s (1302 kg/m^3 where the waves collide
+    # mid-tank); the defaults ran to 5 s with at most 15.5% density deviation
+    out = tmp_path / "sloshing.h5"
+    r = launch.run(["-m", "parsph", CASES / "sloshing.yaml", "--output", out,
+                    "--set", "particles.dx=0.005", "--set", "time.end=2.0",
+                    "--set", "output.interval=0.1"], ranks=2, timeout=900)
+    assert r.returncode == 0, r.stderr
+    s = read_attrs(out, "summary")
+    assert read_snapshot(out, -1)["time"] == pytest.approx(2.0)
+    assert s["largest_density_deviation"] < 0.2
