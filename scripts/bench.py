@@ -18,7 +18,8 @@ alternately, three times each, and reports the ratio of the median loop times
 ``git worktree add /tmp/base COMMIT``), alternately, ``--repeat`` times each in
 fresh processes, and reports the fastest loop of each and their ratio: on a
 shared machine the ratio of runs made side by side is the figure that holds
-(scripts/results/bench_against.txt with ``--record``).
+(scripts/results/bench_against.txt with ``--record``; with ``--boundary B``,
+bench_against_B.txt).
 """
 
 import argparse
@@ -121,7 +122,8 @@ def against(args):
     out = Path(tempfile.mkdtemp(prefix="parsph-bench-")) / "bench.h5"
     lines = [f"# parsph dam-break benchmark against {there}, {time.strftime('%Y-%m-%d')}, "
              f"NUMBA_NUM_THREADS={os.environ.get('NUMBA_NUM_THREADS', '(numba default)')}, "
-             f"{args.end:g} s simulated, {args.repeat} runs each, alternately; fastest loop",
+             f"{args.end:g} s simulated, {args.repeat} runs each, alternately; fastest loop"
+             + (f"; boundary.method={args.boundary}" if args.boundary else ""),
              f"{'dx':>8} {'fluid':>7} {'steps':>6} {'this_s':>8} {'that_s':>8} "
              f"{'this/that':>9} {'M/s this':>9} {'M/s that':>9}"]
     for dx in args.dx:
@@ -141,7 +143,8 @@ def against(args):
         (a, steps, fluid), (b, steps_b, _) = best["this"], best["that"]
         lines.append(f"{dx:8.5f} {fluid:7d} {steps:6d} {a:8.2f} {b:8.2f} {a / b:9.3f} "
                      f"{fluid * steps / a / 1e6:9.3f} {fluid * steps_b / b / 1e6:9.3f}")
-    _report(lines, "bench_against.txt" if args.record else None)
+    name = "bench_against" + (f"_{args.boundary}" if args.boundary else "") + ".txt"
+    _report(lines, name if args.record else None)
 
 
 def _report(lines, record):
