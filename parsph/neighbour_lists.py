@@ -46,7 +46,7 @@ class VerletList:
         self.same_set = same_set
         self.origin = origin
         self.count = np.zeros(0, dtype=np.int64)
-        self.table = np.zeros((0, 16), dtype=np.int64)
+        self.table = np.zeros((0, 16), dtype=np.int32)
         self.builds = 0
 
     def build(self, query: ParticleSet, source: ParticleSet, n_query=None) -> None:
@@ -57,13 +57,13 @@ class VerletList:
             self.count = np.zeros(n, dtype=np.int64)
         while True:
             if self.table.shape[0] != n:
-                self.table = np.empty((n, self.table.shape[1]), dtype=np.int64)
+                self.table = np.empty((n, self.table.shape[1]), dtype=np.int32)
             neighbours.build_lists(query.pos, n, query.ids, source.pos, source.ids, grid.record(),
                                    reach, self.same_set, self.count, self.table)
             longest = int(self.count.max(initial=0))
             if longest <= self.table.shape[1]:
                 break
-            self.table = np.empty((n, longest + 8), dtype=np.int64)
+            self.table = np.empty((n, longest + 8), dtype=np.int32)
         self.builds += 1
 
     def spatial_order(self, particles: ParticleSet) -> np.ndarray:

@@ -14,6 +14,11 @@ scripts/results/bench.txt.
 alternately, three times each, and reports the ratio of the median loop times
 (scripts/results/guard_cost.txt with ``--record``).
 
+``--flat`` runs the dam break at dx = 2.5 mm (2 x 10^4 particles) for 1000
+steps and at dx = 0.3 mm (10^6) for 30, each in a fresh process, and reports
+the time per particle-step of each, their ratio, and the peak memory of each
+process per particle (scripts/results/bench_flat.txt with ``--record``).
+
 ``--against DIR`` times this checkout against another one (for example
 ``git worktree add /tmp/base COMMIT``), alternately, ``--repeat`` times each in
 fresh processes, and reports the fastest loop of each and their ratio: on a
@@ -46,9 +51,13 @@ def main():
     ap.add_argument("--against", metavar="DIR", default=None,
                     help="time this checkout against the one in DIR, alternately")
     ap.add_argument("--repeat", type=int, default=5, help="runs of each checkout (--against)")
+    ap.add_argument("--flat", action="store_true",
+                    help="cost per particle-step and memory at 2 x 10^4 and 10^6 particles")
     args = ap.parse_args()
     if args.against:
         return against(args)
+    if args.flat:
+        return flat(args)
 
     cache = tempfile.mkdtemp(prefix="parsph-bench-cache-")
     os.environ["NUMBA_CACHE_DIR"] = cache        # before numba is imported: a cold compile
@@ -145,6 +154,51 @@ def against(args):
                      f"{fluid * steps / a / 1e6:9.3f} {fluid * steps_b / b / 1e6:9.3f}")
     name = "bench_against" + (f"_{args.boundary}" if args.boundary else "") + ".txt"
     _report(lines, name if args.record else None)
+
+
+def flat(args):
+    import json
+    import resource
+    import subprocess
+    case = ROOT / "cases" / "dam_break.yaml"
+    out = Path(tempfile.mkdtemp(prefix="parsph-bench-")) / "bench.h5"
+    lines = [f"# parsph dam-break cost per particle-step by size, {time.strftime('%Y-%m-%d')}, "
+             f"NUMBA_NUM_THREADS={os.environ.get('NUMBA_NUM_THREADS', '(numba default)')}",
+             f"{'dx':>8} {'fluid':>8} {'all':>8} {'steps':>6} {'loop_s':>8} "
+             f"{'ns/fluid-ps':>11} {'peak_MB':>8} {'bytes/particle':>14}"]
+    rows = []
+    # the stable step is about 0.0134 dx (0.25 h / c0, h = 1.3 dx, c0 = 24.26 m/s)
+    for dx, steps in ((0.0025, 1000), (0.0003, 30)):
+        sets = [f"particles.dx={dx}", f"time.end={steps * 0.0134 * dx:.6g}", "output.interval=1"]
+        before = resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss
+        r = subprocess.run([sys.executable, "-c", _ONE_RUN, str(case), str(out), *sets],
+                           cwd=ROOT, capture_output=True, text=True)
+        if r.returncode != 0:
+            sys.exit(f"run failed:\n{r.stderr}")
+        peak_kb = resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss
+        loop, n_steps, fluid = json.loads(r.stdout.strip().splitlines()[-1])
+        with h5py_summary(out) as s:
+            total = int(s["particles"])
+        ns = 1e9 * loop / (fluid * (n_steps - 1))
+        peak = peak_kb if peak_kb > before else float("nan")   # the largest run so far
+        rows.append(ns)
+        lines.append(f"{dx:8.5f} {fluid:8d} {total:8d} {n_steps:6d} {loop:8.2f} {ns:11.1f} "
+                     f"{peak / 1024:8.0f} {1024 * peak / total:14.0f}")
+    lines.append(f"# cost per fluid particle-step at 10^6 / at 2 x 10^4: {rows[1] / rows[0]:.3f}; "
+                 f"the peak memory includes the Python and numba runtime (about 180 MB)")
+    _report(lines, "bench_flat.txt" if args.record else None)
+
+
+def h5py_summary(path):
+    import contextlib
+
+    import h5py
+
+    @contextlib.contextmanager
+    def opened():
+        with h5py.File(path, "r") as f:
+            yield dict(f["summary"].attrs)
+    return opened()
 
 
 def _report(lines, record):
