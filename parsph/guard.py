@@ -138,11 +138,10 @@ class Guard:
     def outflow_limit(self, fluid_total: int) -> int:
         return max(1, int(math.floor(self.outflow_fraction * fluid_total)))
 
-    def outflow_finding(self, fluid, box, left: int, limit: int) -> Finding | None:
+    def outflow_finding(self, fluid, keep, left: int, limit: int) -> Finding | None:
         """Too many particles left the domain in one step: name the fastest one
-        leaving from this rank (None if none left from here)."""
-        (x0, x1), (y0, y1) = box
-        i = kernels.fastest_leaving(fluid.n_owned, fluid.pos, fluid.vel, x0, x1, y0, y1)
+        leaving from this rank (``keep`` False; None if none left from here)."""
+        i = kernels.fastest_leaving(fluid.n_owned, fluid.vel, keep)
         if i < 0:
             return None
         speed = float(np.hypot(*fluid.vel[i]))

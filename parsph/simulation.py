@@ -161,6 +161,8 @@ class Simulation:
         self.summary = Summary(output=str(self.path))
         #: set by a signal handler: [SIGTERM seen, SIGINT seen] on this rank
         self.signals = [0, 0]
+        #: which owned particles stay after a step (outflow), reused step to step
+        self.keep = np.empty(0, dtype=np.bool_)
         self.pending_signal = None
 
     # ------------------------------------------------------------------ loop
@@ -442,7 +444,9 @@ class Simulation:
         n = f.n_owned
         finding = self.guard.inspect(f, self.t, self.stepper.step_start[0], t_before)
         (x0, x1), (y0, y1) = self.box
-        keep, out_local, out_mass = np.empty(n, dtype=np.bool_), 0, 0.0
+        if len(self.keep) < n:
+            self.keep = np.empty(n, dtype=np.bool_)
+        keep, out_local, out_mass = self.keep[:n], 0, 0.0
         if finding is None:
             out_local = budgets.mark_leaving(n, f.pos, f.vel, f.rho, x0, x1, y0, y1, keep)
             if out_local:
@@ -451,7 +455,7 @@ class Simulation:
             self.comm, [finding is not None, out_local, out_mass, *self.signals])
         limit = self.guard.outflow_limit(self.summary.fluid_particles)
         if trouble == 0 and self.guard.enabled and out_count > limit:
-            finding = self.guard.outflow_finding(f, self.box, int(out_count), limit)
+            finding = self.guard.outflow_finding(f, keep, int(out_count), limit)
             trouble = 1
         if trouble:
             self._stop(finding, t_before, undo=True)

@@ -112,14 +112,15 @@ def main():
 
 
 # one run in a fresh process of the checkout on PYTHONPATH (its kernels warmed
-# up by a tiny run first): prints [loop seconds, steps, fluid particles]
+# up by a tiny run first): prints [loop seconds, steps, fluid particles, all particles]
 _ONE_RUN = """
 import json, sys, parsph
 case, out, sets = sys.argv[1], sys.argv[2], sys.argv[3:]
 fixed = ["output.overwrite=true", "output.progress=false"]
 parsph.run(case, sets + fixed + ["time.end=0.002", "output.interval=1"], output=out)
 s = parsph.run(case, sets + fixed, output=out)
-print(json.dumps([s.wall_seconds - s.first_step_seconds, s.steps, s.fluid_particles]))
+print(json.dumps([s.wall_seconds - s.first_step_seconds, s.steps, s.fluid_particles,
+                  s.particles]))
 """
 
 
@@ -147,7 +148,7 @@ def against(args):
                                    cwd=checkout, env=env, capture_output=True, text=True)
                 if r.returncode != 0:
                     sys.exit(f"{checkout}: run failed:\n{r.stderr}")
-                loop, steps, fluid = json.loads(r.stdout.strip().splitlines()[-1])
+                loop, steps, fluid, _ = json.loads(r.stdout.strip().splitlines()[-1])
                 best[name] = min(best.get(name, (float("inf"),))[0], loop), steps, fluid
         (a, steps, fluid), (b, steps_b, _) = best["this"], best["that"]
         lines.append(f"{dx:8.5f} {fluid:7d} {steps:6d} {a:8.2f} {b:8.2f} {a / b:9.3f} "
@@ -176,9 +177,7 @@ def flat(args):
         if r.returncode != 0:
             sys.exit(f"run failed:\n{r.stderr}")
         peak_kb = resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss
-        loop, n_steps, fluid = json.loads(r.stdout.strip().splitlines()[-1])
-        with h5py_summary(out) as s:
-            total = int(s["particles"])
+        loop, n_steps, fluid, total = json.loads(r.stdout.strip().splitlines()[-1])
         ns = 1e9 * loop / (fluid * (n_steps - 1))
         peak = peak_kb if peak_kb > before else float("nan")   # the largest run so far
         rows.append(ns)
@@ -187,18 +186,6 @@ def flat(args):
     lines.append(f"# cost per fluid particle-step at 10^6 / at 2 x 10^4: {rows[1] / rows[0]:.3f}; "
                  f"the peak memory includes the Python and numba runtime (about 180 MB)")
     _report(lines, "bench_flat.txt" if args.record else None)
-
-
-def h5py_summary(path):
-    import contextlib
-
-    import h5py
-
-    @contextlib.contextmanager
-    def opened():
-        with h5py.File(path, "r") as f:
-            yield dict(f["summary"].attrs)
-    return opened()
 
 
 def _report(lines, record):

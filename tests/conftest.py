@@ -11,13 +11,15 @@ ROOT = Path(__file__).resolve().parent.parent
 CASES = ROOT / "cases"
 
 
-def run_cli(*args, cwd=None, timeout=600, env_extra=None):
-    """``python -m parsph ARGS`` in a subprocess; returns the CompletedProcess."""
+def run_cli(*args, cwd=None, timeout=600, env_extra=None, faults=None):
+    """``python -m parsph ARGS`` in a subprocess (with ``faults``, FIELD:STEP:ID:VALUE
+    strings, through ``tests/fault_injection.py``); returns the CompletedProcess."""
     env = dict(os.environ)
     env.setdefault("NUMBA_NUM_THREADS", "1")
     if env_extra:
         env.update(env_extra)
-    return subprocess.run([sys.executable, "-m", "parsph", *map(str, args)], cwd=cwd,
+    program = fault_args(faults) if faults else ["-m", "parsph"]
+    return subprocess.run([sys.executable, *map(str, program), *map(str, args)], cwd=cwd,
                           capture_output=True, text=True, timeout=timeout, env=env)
 
 
@@ -50,10 +52,3 @@ def fault_args(faults, *args):
     then the command line's ARGS."""
     return [ROOT / "tests" / "fault_injection.py", *faults, "--", *args]
 
-
-def run_faulty(faults, *args, timeout=600):
-    """``parsph ARGS`` in a subprocess with faults planted in its state."""
-    env = dict(os.environ)
-    env.setdefault("NUMBA_NUM_THREADS", "1")
-    return subprocess.run([sys.executable, *map(str, fault_args(faults, *args))],
-                          capture_output=True, text=True, timeout=timeout, env=env)

@@ -58,14 +58,18 @@ def halo_exact(out):
         assert np.array_equal(f.pos[k], table[int(f.ids[k])])
 
 
-def empty_rank(out):
-    """All particles on rank 0, none on rank 1: the run neither hangs nor crashes."""
-    sim = dam_break(out, "time.end=0.01", "output.interval=0.005", "parallel.rebalance=1e9")
-    dec = sim.exchange.dec
-    dec.edges = np.array([-np.inf, 1e3, np.inf])   # rank 1 owns the air beyond x = 1000 m
+def set_slabs(sim, edges):
+    """Put the slab edges by hand and redistribute, lists and halos rebuilt."""
+    sim.exchange.dec.edges = np.array(edges, dtype=float)
     sim.exchange.layout_changed = True
     sim.exchange.walls_ready = False
     sim._rebuild()
+
+
+def empty_rank(out):
+    """All particles on rank 0, none on rank 1: the run neither hangs nor crashes."""
+    sim = dam_break(out, "time.end=0.01", "output.interval=0.005", "parallel.rebalance=1e9")
+    set_slabs(sim, [-np.inf, 1e3, np.inf])   # rank 1 owns the air beyond x = 1000 m
     if COMM.Get_rank() == 1:
         assert sim.fluid.n_owned == 0 and sim.walls.n_owned == 0
     summary = sim.run()
@@ -78,10 +82,7 @@ def late_ranks(out):
     reaches them through a middle rank that owned nothing, by migration."""
     assert COMM.Get_size() == 4
     sim = dam_break(out, "time.end=0.3", "output.interval=0.05", "parallel.rebalance=1e9")
-    sim.exchange.dec.edges = np.array([-np.inf, 0.15, 0.35, 0.6, np.inf])
-    sim.exchange.layout_changed = True
-    sim.exchange.walls_ready = False
-    sim._rebuild()
+    set_slabs(sim, [-np.inf, 0.15, 0.35, 0.6, np.inf])
     rank = COMM.Get_rank()
     assert (sim.fluid.n_owned == 0) == (rank >= 2), (rank, sim.fluid.n_owned)
     sim.run()

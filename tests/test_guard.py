@@ -8,7 +8,7 @@ import h5py
 import numpy as np
 import pytest
 
-from conftest import CASES, run_cli, run_faulty
+from conftest import CASES, run_cli
 from parsph.io import read_attrs, read_snapshot, snapshot_names
 from parsph.kernels import health as kernels
 from parsph.kernels import stepping
@@ -49,11 +49,15 @@ def test_scan_finds_the_fastest_and_the_densest():
 def test_wall_clearance_signed_and_within_length():
     floor = (np.array([[0.0, 0.0]]), np.array([[1.0, 0.0]]), np.array([[0.0, 1.0]]))
     pos = np.array([[0.5, 0.02], [0.3, -0.001], [1.5, -0.5]])   # the last is past the end
-    d, i, w = kernels.wall_clearance(3, pos, *floor)
+    def clearance(n, p):
+        # each point where it started, no crossing depth: the clearance alone
+        starts, ends, normals = floor
+        return kernels.wall_passage(n, p, p, starts, ends, starts, ends, normals, math.inf)[:3]
+    d, i, w = clearance(3, pos)
     assert (i, w) == (1, 0) and d == pytest.approx(-0.001)
-    d, i, w = kernels.wall_clearance(1, pos, *floor)
+    d, i, w = clearance(1, pos)
     assert d == pytest.approx(0.02)
-    d, i, w = kernels.wall_clearance(1, pos[2:], *floor)
+    d, i, w = clearance(1, pos[2:])
     assert (d, i, w) == (math.inf, -1, -1)
 
 
@@ -118,12 +122,12 @@ DAM = CASES / "dam_break.yaml"
 QUICK = ("particles.dx=0.02", "time.end=0.3", "output.interval=0.02")
 
 
-def run_guarded(tmp_path, *overrides):
+def run_guarded(tmp_path, *overrides, faults=None):
     out = tmp_path / "run.h5"
     args = [DAM, "--output", out, "--overwrite"]
     for o in QUICK + overrides:
         args += ["--set", o]
-    return run_cli(*args), out
+    return run_cli(*args, faults=faults), out
 
 
 def assert_stopped(r, out, *phrases):
@@ -251,18 +255,10 @@ def test_dt_floor_by_default(tmp_path):
     assert fell_to < 2.64e-6
 
 
-def faulty_run(tmp_path, faults, *overrides):
-    out = tmp_path / "run.h5"
-    args = [DAM, "--output", out]
-    for o in QUICK + overrides:
-        args += ["--set", o]
-    return run_faulty(faults, *args), out
-
-
 def test_non_finite_value_stops_the_run(tmp_path):
     # a velocity that turns NaN in step 10 (planted, as no stable setting of the
     # model produces one before the density band trips)
-    r, out = faulty_run(tmp_path, ["velocity:10:30:nan"])
+    r, out = run_guarded(tmp_path, faults=["velocity:10:30:nan"])
     msg, last = assert_stopped(r, out, "step 10 from t = ", "fluid particle 30 at",
                                "has a non-finite value: velocity (nan, nan)")
     assert last["step"] == 9 and 30 in last["id"]
@@ -271,8 +267,8 @@ def test_non_finite_value_stops_the_run(tmp_path):
 def test_guard_off_removes_a_blown_up_particle(tmp_path):
     # without the guard a non-finite particle leaves the run as outflow, counted,
     # before it can spread NaN through its neighbours' sums
-    r, out = faulty_run(tmp_path, ["velocity:10:30:nan", "density:20:31:inf"],
-                        "guard.enabled=false")
+    r, out = run_guarded(tmp_path, "guard.enabled=false",
+                         faults=["velocity:10:30:nan", "density:20:31:inf"])
     assert r.returncode == 0, r.stderr
     first, last = read_snapshot(out, 0), read_snapshot(out, -1)
     assert last["time"] == pytest.approx(0.3)

@@ -8,7 +8,7 @@ import h5py
 import numpy as np
 import pytest
 
-from conftest import CASES, ROOT, fault_args, run_cli, run_faulty
+from conftest import CASES, ROOT, fault_args, run_cli
 from parsph import launch
 from parsph.io import read_snapshot, snapshot_names
 
@@ -198,7 +198,7 @@ def test_guard_names_what_a_serial_run_names(tmp_path, faults, named):
     # serious kind, then the furthest past its limit, as a serial run reports it
     args = [CASES / "dam_break.yaml", "--set", "particles.dx=0.02", "--set", "time.end=0.1"]
     serial, parallel = tmp_path / "serial.h5", tmp_path / "parallel.h5"
-    r1 = run_faulty(faults, *args, "--output", serial)
+    r1 = run_cli(*args, "--output", serial, faults=faults)
     r2 = mpirun(*fault_args(faults, *args, "--output", parallel), timeout=300)
     assert r1.returncode == 3 and r2.returncode == 3, r1.stderr + r2.stderr
     one = [ln for ln in r1.stderr.splitlines() if "stopped by the guard" in ln][0]

@@ -8,9 +8,8 @@ import pytest
 
 from conftest import CASES, ROOT, run_cli
 from parsph import launch
-from parsph.io import read_attrs
 from parsph.analysis import penetrations
-from parsph.io import read_snapshot, snapshot_names
+from parsph.io import read_attrs, read_snapshot, snapshot_names
 
 sys.path.insert(0, str(ROOT / "scripts"))
 

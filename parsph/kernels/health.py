@@ -53,15 +53,6 @@ def scan_fluid(n_owned, pos, vel, rho, rho0, band, max_speed):
 
 
 @jit
-def wall_clearance(n_owned, pos, starts, ends, normals):
-    """Smallest signed distance of an owned particle to a wall line, over the
-    particles whose foot lies within the wall's length: positive on the water
-    side, negative behind the wall. Returns ``(distance, particle, wall)``;
-    ``(inf, -1, -1)`` when no particle is over any wall."""
-    return wall_passage(n_owned, pos, pos, starts, ends, starts, ends, normals, math.inf)[:3]
-
-
-@jit
 def wall_passage(n_owned, pos_start, pos, starts_then, ends_then, starts, ends, normals,
                  depth):
     """What the owned particles did to the wall lines in one step, from
@@ -72,9 +63,9 @@ def wall_passage(n_owned, pos_start, pos, starts_then, ends_then, starts, ends, 
     line count for it (water that went round a wall's end, over the top of an
     open tank's side, is behind the line but never went through it). Returns
     ``(clearance, particle, wall, crossed, crossing particle, crossing wall)``:
-    the smallest signed distance to a line at the end of the step over those
-    particles whose foot lies within the line's length (as
-    :func:`wall_clearance`), and the deepest of them whose path, in the wall's
+    the smallest signed distance to a line at the end of the step (positive
+    on the water side) over those particles whose foot lies within the line's
+    length (``(inf, -1, -1)`` when there is none), and the deepest of them whose path, in the wall's
     frame, crossed the line moved ``depth`` to its dry side within the line's
     length (extended by ``depth`` at both ends, so that a corner is closed):
     ``crossed`` is how far behind the line it ended (0 and -1 when none)."""
@@ -122,14 +113,13 @@ def wall_passage(n_owned, pos_start, pos, starts_then, ends_then, starts, ends, 
 
 
 @jit
-def fastest_leaving(n_owned, pos, vel, x0, x1, y0, y1):
-    """Index of the fastest owned particle outside the box, -1 if none."""
+def fastest_leaving(n_owned, vel, keep):
+    """Index of the fastest owned particle that leaves (``keep`` False, as
+    :func:`parsph.kernels.budgets.mark_leaving` set it), -1 if none."""
     best = -1.0
     best_i = -1
     for i in range(n_owned):
-        x = pos[i, 0]
-        y = pos[i, 1]
-        if x >= x0 and x <= x1 and y >= y0 and y <= y1:
+        if keep[i]:
             continue
         s = vel[i, 0] * vel[i, 0] + vel[i, 1] * vel[i, 1]
         if s > best:
