@@ -23,6 +23,8 @@ from .boundary.catalogue import METHODS
 from .boundary.catalogue import describe as describe_methods
 
 AUTO = "auto"
+#: time schemes (:mod:`parsph.integrate`)
+SCHEMES = ("predictor_corrector", "kick_drift_kick")
 
 
 class CaseError(ValueError):
@@ -93,6 +95,11 @@ class TimeConfig:
                         gt=0.0, le=1.0)
     force_factor: float = number(0.25, "factor of the force limit dt <= force_factor sqrt(h / |a|)",
                                  gt=0.0, le=1.0)
+    scheme: str = text(
+        "predictor_corrector", "time integration: 'predictor_corrector' (the seed paper, "
+        "Monaghan 1989: two evaluations of the rates per step) or 'kick_drift_kick' "
+        "(velocity Verlet: one evaluation per step; not with boundary.method = dynamic)",
+        choices=SCHEMES)
 
 
 @dataclass(frozen=True)
@@ -539,6 +546,13 @@ def parse_case(data: dict) -> CaseConfig:
     """Validate a raw mapping into a :class:`CaseConfig` (types, ranges, geometry)."""
     case = _resolve_walls(_build(CaseConfig, data, ""))
     check_geometry(case)
+    method = METHODS[case.boundary.method]
+    if case.time.scheme == "kick_drift_kick" and method.wall_state:
+        allowed = ", ".join(m.name for m in METHODS.values() if not m.wall_state)
+        raise CaseError(f"time.scheme = 'kick_drift_kick': not with boundary.method = "
+                        f"{method.name!r} (its wall densities are advanced by the "
+                        f"predictor-corrector); use time.scheme = 'predictor_corrector', or "
+                        f"boundary.method = one of {allowed}")
     return case
 
 

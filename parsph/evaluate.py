@@ -50,6 +50,10 @@ class RateEvaluator:
         together in memory (the pair loop then reads few cache lines per particle)."""
         fluid.reorder_owned(self.fluid_list.spatial_order(fluid))
 
+    def buffers_for(self, fluid: ParticleSet) -> None:
+        """Arrays sized for ``fluid``'s current particles."""
+        self._buffers(len(fluid), fluid.n_owned)
+
     def _buffers(self, n_all: int, n_owned: int) -> None:
         if len(self.pressure) != n_all:
             self.pressure = np.empty(n_all)

@@ -1,17 +1,26 @@
-"""Stable time step and the predictor-corrector sequence.
+"""Stable time step and the time schemes' sequences.
 
 The per-particle arithmetic is in :mod:`parsph.kernels.stepping`; this module
-decides what to call and in which order. One step (Monaghan 1989):
+decides what to call and in which order. One step of the predictor-corrector
+(Monaghan 1989, the seed paper's; ``time.scheme: predictor_corrector``):
 
     rates at t^n            -> dt (stable limit, reduced over all ranks)
     predict to t^n + dt/2   -> refresh halo -> rates at the half step
     correct to t^n + dt
+
+One step of the kick-drift-kick (velocity Verlet, ``kick_drift_kick``), one
+evaluation of the rates per step instead of two:
+
+    rates at t^n (carried from the last step)  -> dt
+    kick and drift: r^(n+1), and v, rho predicted to t^(n+1) with the rates at t^n
+    refresh halo -> rates at t^(n+1) -> kick: v^(n+1), rho^(n+1) by the trapezoidal rule
 """
 
 from __future__ import annotations
 
 import math
 
+import numpy as np
 
 from .evaluate import RateEvaluator
 from .kernels import stepping
@@ -51,6 +60,14 @@ def initial_dt_limit(par: Parameters, max_density: float, cfl: float, force_fact
     if par.gravity > 0.0:
         limit = min(limit, force_factor * math.sqrt(par.h / par.gravity))
     return limit
+
+
+def make_stepper(scheme: str, evaluator: RateEvaluator, fluid: ParticleSet, refresh_halo,
+                 move_walls=None):
+    """The stepper of ``time.scheme`` (``fluid`` gets what the scheme carries)."""
+    if scheme == "kick_drift_kick":
+        return KickDriftKick(evaluator, fluid, refresh_halo, move_walls)
+    return PredictorCorrector(evaluator, refresh_halo, move_walls)
 
 
 class PredictorCorrector:
@@ -99,6 +116,11 @@ class PredictorCorrector:
         if self.boundary is not None:
             self.boundary.correct(dt)
 
+    def settle(self, fluid: ParticleSet) -> None:
+        """Halos and the boundary's wall values for the current state (after
+        :meth:`undo_step`, before the state is written)."""
+        self.start_step(fluid)
+
     def undo_step(self, fluid: ParticleSet) -> None:
         """Put the owned fluid (and the boundary's own state) back where the last
         step started (the guard's last good state); nothing may have been added
@@ -109,3 +131,75 @@ class PredictorCorrector:
         fluid.pos[:n], fluid.vel[:n], fluid.rho[:n] = pos_start, vel_start, rho_start
         if self.boundary is not None:
             self.boundary.undo()
+
+
+class KickDriftKick:
+    """Advances the owned fluid particles by one velocity-Verlet step of length
+    dt, with one evaluation of the rates (at the step's end; those at its start
+    are carried from the step before in ``fluid.step_rates``, which travel with
+    the particles through migration and reordering, and into the snapshots so
+    that a restart continues bit for bit).
+
+    The rates at t^(n+1) are evaluated at r^(n+1) with v and rho predicted by
+    the rates at t^n; the trapezoidal kick that follows is second order, as the
+    predictor-corrector is. Wall particles must carry no state of their own
+    (the case refuses dynamic walls with this scheme).
+    """
+
+    def __init__(self, evaluator: RateEvaluator, fluid: ParticleSet, refresh_halo,
+                 move_walls=None):
+        assert evaluator.boundary is None or not evaluator.boundary.info.wall_state
+        self.evaluator = evaluator
+        self.refresh_halo = refresh_halo
+        self.move_walls = move_walls
+        self.step_start = None
+        #: the carried rates hold those of the current state (set on a restart)
+        self.rates_valid = False
+        if "step_rates" not in fluid.FIELDS:
+            fluid.add_field("step_rates", np.zeros((len(fluid), stepping.RATES_WIDTH)))
+
+    def start_step(self, fluid: ParticleSet, halo_fresh: bool = False) -> None:
+        """Rates at t^n: evaluated on the first step, else those carried, put
+        back where the stable step reads them."""
+        ev, n = self.evaluator, fluid.n_owned
+        if not self.rates_valid:
+            if not halo_fresh:
+                self.refresh_halo(fluid)
+            ev.evaluate(fluid)
+            stepping.keep_rates(n, ev.acc, ev.drho_dt, ev.mu_max, ev.state, fluid.step_rates)
+            self.rates_valid = True
+            return
+        ev.buffers_for(fluid)
+        stepping.take_rates(n, fluid.step_rates, ev.acc, ev.drho_dt, ev.mu_max, ev.state)
+
+    def finish_step(self, fluid: ParticleSet, dt: float, t: float = 0.0) -> None:
+        """Kick and drift, evaluate at t^(n+1) (walls where they are then), kick."""
+        n = fluid.n_owned
+        ev = self.evaluator
+        start = (fluid.pos[:n].copy(), fluid.vel[:n].copy(), fluid.rho[:n].copy(),
+                 fluid.step_rates[:n].copy())
+        self.step_start = start
+        pos_start, vel_start, rho_start, rates_start = start
+        stepping.kick_drift(n, dt, pos_start, vel_start, rho_start, rates_start,
+                            fluid.pos, fluid.vel, fluid.rho)
+        self.refresh_halo(fluid)
+        if self.move_walls is not None:
+            self.move_walls(t + dt)
+        ev.evaluate(fluid)
+        stepping.kick(n, dt, vel_start, rho_start, rates_start, ev.acc, ev.drho_dt,
+                      fluid.vel, fluid.rho)
+        stepping.keep_rates(n, ev.acc, ev.drho_dt, ev.mu_max, ev.state, fluid.step_rates)
+
+    def settle(self, fluid: ParticleSet) -> None:
+        """Halos and the boundary's wall values for the current state (the
+        carried rates are left as they are)."""
+        self.refresh_halo(fluid)
+        self.evaluator.evaluate(fluid)
+
+    def undo_step(self, fluid: ParticleSet) -> None:
+        """Put the owned fluid and its carried rates back where the last step started."""
+        pos_start, vel_start, rho_start, rates_start = self.step_start
+        n = fluid.n_owned
+        assert len(pos_start) == n, "the owned particles changed since the step started"
+        fluid.pos[:n], fluid.vel[:n], fluid.rho[:n] = pos_start, vel_start, rho_start
+        fluid.step_rates[:n] = rates_start

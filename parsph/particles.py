@@ -44,6 +44,13 @@ class ParticleSet:
         #: neighbour lists indexing these arrays know they are out of date
         self.layout = 0
 
+    def add_field(self, name: str, values) -> None:
+        """A further per-particle array (one row per entry, owned and halo), which
+        travels with the particles from now on."""
+        assert len(values) == len(self.ids) and name not in self.FIELDS
+        self.FIELDS = self.FIELDS + (name,)
+        setattr(self, name, np.ascontiguousarray(values))
+
     def __len__(self) -> int:
         return len(self.ids)
 

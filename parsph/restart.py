@@ -3,7 +3,8 @@
 Every snapshot holds what the next steps depend on: the particle states, the
 positions at which the neighbour lists in use were built (``build_position``:
 the pair sums run in the order those lists give, so the continued run rebuilds
-them from there), the length of the last step (it enters the next rebuild
+them from there), with the kick-drift-kick scheme the rates each particle
+carries into the next step (``step_rates``), the length of the last step (it enters the next rebuild
 decision), whether a rebuild is due, the next output time, and the run's
 counters. The case is in the file's root attributes. A continued run then
 gives the same particle states, bit for bit, as the run that was not
@@ -123,7 +124,7 @@ def read_state(path, index=None) -> RestartState:
                 raise _refuse(path, f"snapshot {name} lacks {missing[0]!r}, which a restart "
                                     "needs (written by an older parsph?)")
             fields = group_rows(f, state, ("id", "position", "velocity", "density",
-                                           "build_position", "mass"))
+                                           "build_position", "step_rates", "mass"))
             if "mass" not in fields:
                 raise _refuse(path, "no particle masses (/static) in the file")
             # kinds by id, from the snapshot (a /restart group has none)

@@ -22,7 +22,7 @@ from . import config as cfg
 from .config import CaseConfig, CaseError
 from .evaluate import RateEvaluator
 from .guard import Guard, GuardStop, pick
-from .integrate import PredictorCorrector, initial_dt_limit, next_on_grid, stable_dt
+from .integrate import initial_dt_limit, make_stepper, next_on_grid, stable_dt
 from .io import SnapshotWriter, parallel_hdf5_available, read_probes
 from .kernels import budgets
 from .log import rank_zero
@@ -146,9 +146,11 @@ class Simulation:
         self.fixed_walls_once = not scene.method.wall_fields_vary
         self.wall_acceleration = scene.method.uses_wall_acceleration
         # a scene without moving walls never calls into wall motion
-        self.stepper = PredictorCorrector(self.evaluator, refresh_halo=self.exchange.refresh,
-                                          move_walls=self._move_walls if self.walls_move
-                                          else None)
+        self.stepper = make_stepper(case.time.scheme, self.evaluator, self.fluid,
+                                    refresh_halo=self.exchange.refresh,
+                                    move_walls=self._move_walls if self.walls_move else None)
+        #: the scheme carries rates from step to step (they go into the snapshots)
+        self.carries_rates = "step_rates" in self.fluid.FIELDS
         self.progress = Progress(self.t_end, self.rank == 0 and want_progress(
             case.output.progress, progress_stream), stream=progress_stream)
         self.writer = None
@@ -297,6 +299,13 @@ class Simulation:
         s.snapshots = r.index + 1
         f, w = self.fluid, self.walls
         f.pos[: f.n_owned] = r.fields["build_position"][r.rows(f.ids[: f.n_owned])]
+        if self.carries_rates:
+            if "step_rates" not in r.fields:
+                raise CaseError(f"--restart {r.path}: snapshot {r.name} lacks 'step_rates', "
+                                f"which a restart of time.scheme = {self.case.time.scheme!r} "
+                                f"needs; the file is left as it was")
+            f.step_rates[: f.n_owned] = r.fields["step_rates"][r.rows(f.ids[: f.n_owned])]
+            self.stepper.rates_valid = True
         if self.walls_move:
             w.pos[: w.n_owned] = r.fields["build_position"][r.rows(w.ids[: w.n_owned])]
         self._rebuild()
@@ -372,7 +381,8 @@ class Simulation:
             "kind": np.concatenate([f.kind[:n], walls["kind"]]),
             "id": np.concatenate([f.ids[:n], walls["id"]]),
             "build_position": np.concatenate([fluid_build, wall_build[walls["rows"]]]),
-        }
+        } | ({"step_rates": np.concatenate([f.step_rates[:n], np.zeros(
+            (len(walls["rows"]), f.step_rates.shape[1]))])} if self.carries_rates else {})
 
     def _wall_rows(self, fixed: bool) -> dict:
         """The owned wall particles written in the snapshots (``fixed`` False: all,
@@ -418,9 +428,9 @@ class Simulation:
         if self.case.output.precision == "single":
             # float32 snapshots; what a restart needs, in full, in /restart
             full = {k: fields[k] for k in ("id", "position", "velocity", "density",
-                                           "build_position")}
+                                           "build_position", "step_rates") if k in fields}
             fields = {k: (v.astype(np.float32) if v.dtype == np.float64 else v)
-                      for k, v in fields.items() if k != "build_position"}
+                      for k, v in fields.items() if k not in ("build_position", "step_rates")}
             self.writer.write(self.t, self.step, fields, attrs)
             self.writer.write_group("restart", full, dict(
                 attrs, time=self.t, step=self.step, snapshot=f"{self.writer.count - 1:06d}"))
@@ -496,7 +506,7 @@ class Simulation:
             self.step -= 1
             if self.walls_move:
                 self._move_walls(self.t)
-            self.stepper.start_step(self.fluid)   # halos and wall values of the restored state
+            self.stepper.settle(self.fluid)   # halos and wall values of the restored state
         where = f" on rank {chosen.rank}" if self.comm.Get_size() > 1 else ""
         message = f"step {failed_step} from t = {t_failed:.6g} s{where}: {chosen.text}"
         if self.last_snapshot_time != self.t:

@@ -24,7 +24,7 @@ measured against a reference that does not come from the code:
                   same variant (self-convergence, not a reference)
 
 The variant ``paper`` (the case as it is) always runs; ``--variant`` adds
-built-in ones (delta, wendland, dummy, dynamic) or NAME=KEY=VAL,KEY=VAL of your own.
+built-in ones (delta, wendland, dummy, dynamic, kdk) or NAME=KEY=VAL,KEY=VAL of your own.
 A run that exits with a nonzero status (refused case, stability guard,
 timeout) is a row whose outcome is ``stopped: <its last stderr line>``, with
 empty errors. Writes DIR/SCENE.csv and DIR/SCENE.png (error against the loop
@@ -70,6 +70,7 @@ BUILTIN_VARIANTS = {
     "wendland": ["particles.kernel=wendland_c2", "particles.h_factor=2.0"],
     "dummy": ["boundary.method=dummy"],
     "dynamic": ["boundary.method=dynamic"],
+    "kdk": ["time.scheme=kick_drift_kick"],
 }
 
 RUN_COLUMNS = ["scene", "variant", "dx", "ranks", "particles", "fluid_particles", "steps",
@@ -162,6 +163,18 @@ class Scene:
     evaluate: object        # path -> (errors, measured)
     finish: object = None   # rows -> None: errors that need the whole ladder
     title: str = ""
+    #: other codes on the same scene and machine: (label, error column, seconds
+    #: (low, high), error), drawn as labelled points
+    anchors: tuple = ()
+
+
+#: The dam break in other codes, run on this machine with the scene's geometry,
+#: the front measured by scripts/dam_break_front.py; whole-process wall times.
+DAM_BREAK_ANCHORS = (
+    ("DualSPHysics 5.4 CPU, 5 mm, 1 core", "front_rms_shifted", (41.0, 52.0), 0.200),
+    ("DualSPHysics 5.4 CPU, 2.5 mm, 2 threads", "front_rms_shifted", (194.9, 194.9), 0.232),
+    ("PySPH 1.0, 5 mm, 1 core", "front_rms_shifted", (35.9, 35.9), 0.185),
+)
 
 
 SCENES = {
@@ -170,7 +183,8 @@ SCENES = {
         {"front_rms_raw": "front RMS error in Z, raw",
          "front_rms_shifted": "front RMS error in Z, after best time shift"},
         ["shift_T"], dam_break_errors,
-        title="Dam break: surge front against Martin & Moyce (1952), T <= 3.3"),
+        title="Dam break: surge front against Martin & Moyce (1952), T <= 3.3",
+        anchors=DAM_BREAK_ANCHORS),
     "still_water": Scene(
         [],
         {"pressure_l2": "pressure L2 error against rho0 g (H - y), after 0.5 s"},
@@ -470,6 +484,15 @@ def plot(rows, path, scene_name):
                 ax.annotate(f"{r['dx']:g}", (r["loop_seconds"], r[error]),
                             textcoords="offset points", xytext=(4, 4), fontsize=7,
                             color=line.get_color())
+        for label, column, (low, high), value in scene.anchors:
+            if column != error:
+                continue
+            mid = math.sqrt(low * high)
+            ax.errorbar([mid], [value], xerr=[[mid - low], [high - mid]], fmt="k*", ms=9,
+                        capsize=3, label=f"{label} (whole run)")
+            ax.annotate(label.split(",")[0], (mid, value), textcoords="offset points",
+                        xytext=(5, -10), fontsize=7)
+            plotted += 1
         if plotted:
             ax.set_xscale("log")
             ax.set_yscale("log")

@@ -26,6 +26,14 @@ def check_refusal(tmp_path, case_path, overrides, *words):
     return line
 
 
+def test_scheme_that_cannot_advance_the_walls_is_refused(tmp_path):
+    line = check_refusal(tmp_path, CASES / "dam_break.yaml",
+                         ["time.scheme=kick_drift_kick", "boundary.method=dynamic"],
+                         "time.scheme = 'kick_drift_kick'", "boundary.method = 'dynamic'",
+                         "lennard_jones, dummy")
+    assert "predictor_corrector" in line
+
+
 @pytest.mark.parametrize("override,words", [
     # unknown keys, at any depth, with their dotted path
     ("physics.viscosity=0.1", ["physics.viscosity", "unknown key", "alpha"]),

@@ -1,4 +1,4 @@
-"""The predictor-corrector is second order in time; auto steps respect the limit."""
+"""Both time schemes are second order in time; auto steps respect the limit."""
 
 import numpy as np
 import pytest
@@ -7,10 +7,11 @@ from conftest import SMALL_TANK, run_cli
 from parsph.io import read_snapshot
 
 
-def run_fixed(tmp_path, tmp_case, dt, end):
+def run_fixed(tmp_path, tmp_case, dt, end, scheme="predictor_corrector"):
     out = tmp_path / f"dt_{dt:.3e}.h5"
     r = run_cli(tmp_case(SMALL_TANK), "--output", out, "--set", f"time.dt={dt!r}",
-                "--set", f"time.end={end!r}", "--set", f"output.interval={end!r}")
+                "--set", f"time.end={end!r}", "--set", f"output.interval={end!r}",
+                "--set", f"time.scheme={scheme}")
     assert r.returncode == 0, r.stderr
     snap = read_snapshot(out, -1)
     assert snap["time"] == pytest.approx(end, abs=1e-14)
@@ -18,10 +19,11 @@ def run_fixed(tmp_path, tmp_case, dt, end):
     return snap["position"][fluid], snap["velocity"][fluid]
 
 
-def test_second_order_in_time(tmp_path, tmp_case):
+@pytest.mark.parametrize("scheme", ["predictor_corrector", "kick_drift_kick"])
+def test_second_order_in_time(tmp_path, tmp_case, scheme):
     # a column collapsing in a small tank: fixed steps dt, dt/2, dt/4 against dt/16
     base, end = 1.6e-4, 0.032
-    runs = [run_fixed(tmp_path, tmp_case, base / k, end) for k in (1, 2, 4, 16)]
+    runs = [run_fixed(tmp_path, tmp_case, base / k, end, scheme) for k in (1, 2, 4, 16)]
     ref_pos, ref_vel = runs[-1]
     err = [np.abs(v - ref_vel).max() for _, v in runs[:-1]]
     orders = np.log2(np.array(err[:-1]) / np.array(err[1:]))

@@ -65,6 +65,16 @@ def test_dam_break_bitwise_and_migration(tmp_path):
     assert "rebalanced slabs" in r.stdout
 
 
+def test_kick_drift_kick_bitwise_and_migration(tmp_path):
+    # the rates a step carries to the next travel with the particles that migrate
+    serial, parallel, _ = run_both(tmp_path, CASES / "dam_break.yaml", "particles.dx=0.01",
+                                   "time.end=0.3", "output.interval=0.05",
+                                   "time.scheme=kick_drift_kick")
+    assert_identical(serial, parallel)
+    with h5py.File(parallel, "r") as f:
+        assert f["summary"].attrs["migrated"] > 100
+
+
 def test_still_water_dummy_walls_bitwise(tmp_path):
     serial, parallel, _ = run_both(tmp_path, CASES / "still_water.yaml", "particles.dx=0.02",
                                    "time.end=0.1", "output.interval=0.05")
@@ -168,11 +178,14 @@ def test_scene_smoke_two_ranks(tmp_path, case):
     assert_identical(serial, parallel)
 
 
-def test_guard_stop_on_two_ranks_matches_serial(tmp_path):
+@pytest.mark.parametrize("scheme", ["predictor_corrector", "kick_drift_kick"])
+def test_guard_stop_on_two_ranks_matches_serial(tmp_path, scheme):
     # both ranks stop at the same step as a serial run, write the same last good
-    # state, and exit with the guard's status: no hang, no abort
+    # state (the step undone, with the rates it carried), and exit with the
+    # guard's status: no hang, no abort
     args = [CASES / "dam_break.yaml", "--set", "particles.dx=0.02", "--set", "time.end=0.3",
-            "--set", "output.interval=0.02", "--set", "guard.max_speed=1.2"]
+            "--set", "output.interval=0.02", "--set", "guard.max_speed=1.2",
+            "--set", f"time.scheme={scheme}"]
     serial, parallel = tmp_path / "serial.h5", tmp_path / "parallel.h5"
     r1 = run_cli(*args, "--output", serial)
     r2 = mpirun("-m", "parsph", *args, "--output", parallel, timeout=300)

@@ -22,11 +22,12 @@ def still_water(tmp_path_factory):
     return out
 
 
-@pytest.fixture(scope="module")
-def dam_break(tmp_path_factory):
+@pytest.fixture(scope="module", params=["predictor_corrector", "kick_drift_kick"])
+def dam_break(tmp_path_factory, request):
+    # the paper's scheme and the one-evaluation one, against the same numbers
     out = tmp_path_factory.mktemp("dam") / "dam_break.h5"
     r = run_cli(CASES / "dam_break.yaml", "--output", out, "--set", "output.interval=0.005",
-                timeout=1500)
+                "--set", f"time.scheme={request.param}", timeout=1500)
     assert r.returncode == 0, r.stderr
     return out
 

@@ -14,6 +14,8 @@ class MethodInfo:
     module: str
     doc: str
     spacing_in_dx: float
+    #: the wall particles carry a state that the time scheme advances (their density)
+    wall_state: bool = False
 
 
 METHODS = {m.name: m for m in (
@@ -25,7 +27,7 @@ METHODS = {m.name: m for m in (
     MethodInfo("dynamic", "dynamic",
                "layers of wall particles whose density follows the continuity equation "
                "(the dynamic boundary condition of Crespo et al. 2007, DualSPHysics' default)",
-               1.0),
+               1.0, wall_state=True),
 )}
 
 DEFAULT = "lennard_jones"

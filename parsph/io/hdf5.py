@@ -17,6 +17,8 @@ Layout::
                            wall_shift (W, 2), the walls' displacement, when walls move
         position (N, 2)  velocity (N, 2)  density (N)  pressure (N)
         kind (N) int8    id (N) int64     build_position (N, 2)
+        step_rates (N, 5)  (time.scheme kick_drift_kick: the rates carried to the
+                           next step, for a restart; zeros for walls)
                            (mass is in /static; readers put it back by id)
     /probes                time (K,) and one dataset (K,) per probe (attrs: kind,
                            at or x, unit), rewritten with every snapshot
@@ -292,8 +294,12 @@ def group_rows(f, group, names) -> dict:
     out = {k: group[k][...] for k in names if k in group}
     if "fixed" in f:
         fixed = f["fixed"]
+        n_fixed = len(fixed["position"])
         for k in list(out):
-            extra = fixed[k if k in fixed else "position"][...]
+            if k in fixed or k == "build_position":
+                extra = fixed[k if k in fixed else "position"][...]
+            else:   # a field fixed walls do not have (the time scheme's rates): zeros
+                extra = np.zeros((n_fixed,) + out[k].shape[1:])
             out[k] = np.concatenate([out[k], extra.astype(out[k].dtype)])
     if "mass" in names and "mass" not in out:
         static = static_fields(f)

@@ -23,7 +23,7 @@ import numpy as np
 
 _NUMBER = {"f": "Float", "i": "Int", "u": "UInt"}
 #: not listed as attributes: the geometry itself, and the restart data
-SKIP = ("position", "build_position")
+SKIP = ("position", "build_position", "step_rates")
 
 
 def _item(h5_name: str, path: str, shape, dtype) -> str:

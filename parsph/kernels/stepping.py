@@ -71,3 +71,65 @@ def advance_density(n, step, rho_start, drho_dt, floor, rho):
     predictor (step dt/2) and the corrector (step dt)."""
     for i in prange(n):
         rho[i] = max(rho_start[i] + step * drho_dt[i], floor)
+
+
+# ---------------------------------------------------------------- kick-drift-kick
+#: Columns of the rates a kick-drift-kick step carries from one step to the next
+#: (one row per owned fluid particle; they travel with the particle).
+RATE_AX, RATE_AY, RATE_DRHO, RATE_MU, RATE_SOUND = range(5)
+RATES_WIDTH = 5
+
+
+@jit_parallel
+def kick_drift(n_owned, dt, pos0, vel0, rho_start, rates, pos, vel, rho):
+    """First half of a velocity-Verlet step with the rates at t^n (``rates``):
+
+        r^(n+1) = r^n + dt (v^n + dt/2 a^n)
+
+    and the velocity and density at which the rates at t^(n+1) are evaluated,
+    predicted as v^n + dt a^n and rho^n + dt (d rho/dt)^n."""
+    half_dt = 0.5 * dt
+    for i in prange(n_owned):
+        ax = rates[i, RATE_AX]
+        ay = rates[i, RATE_AY]
+        pos[i, 0] = pos0[i, 0] + dt * (vel0[i, 0] + half_dt * ax)
+        pos[i, 1] = pos0[i, 1] + dt * (vel0[i, 1] + half_dt * ay)
+        vel[i, 0] = vel0[i, 0] + dt * ax
+        vel[i, 1] = vel0[i, 1] + dt * ay
+        rho[i] = rho_start[i] + dt * rates[i, RATE_DRHO]
+
+
+@jit_parallel
+def kick(n_owned, dt, vel0, rho_start, rates, acc, drho_dt, vel, rho):
+    """Second half: v^(n+1) = v^n + dt/2 (a^n + a^(n+1)), and the density alike
+    (the trapezoidal rule); ``rates`` holds those at t^n, ``acc`` and
+    ``drho_dt`` those just evaluated."""
+    half_dt = 0.5 * dt
+    for i in prange(n_owned):
+        vel[i, 0] = vel0[i, 0] + half_dt * (rates[i, RATE_AX] + acc[i, 0])
+        vel[i, 1] = vel0[i, 1] + half_dt * (rates[i, RATE_AY] + acc[i, 1])
+        rho[i] = rho_start[i] + half_dt * (rates[i, RATE_DRHO] + drho_dt[i])
+
+
+@jit_parallel
+def keep_rates(n_owned, acc, drho_dt, mu_max, state, rates):
+    """The evaluator's rates (and the sound speed and viscous rate the stable
+    step needs) into the rows the particles carry to the next step."""
+    for i in prange(n_owned):
+        rates[i, RATE_AX] = acc[i, 0]
+        rates[i, RATE_AY] = acc[i, 1]
+        rates[i, RATE_DRHO] = drho_dt[i]
+        rates[i, RATE_MU] = mu_max[i]
+        rates[i, RATE_SOUND] = state[i, SOUND]
+
+
+@jit_parallel
+def take_rates(n_owned, rates, acc, drho_dt, mu_max, state):
+    """The carried rows back into the evaluator's arrays (after the particles
+    were reordered or migrated), so that the stable step reads them there."""
+    for i in prange(n_owned):
+        acc[i, 0] = rates[i, RATE_AX]
+        acc[i, 1] = rates[i, RATE_AY]
+        drho_dt[i] = rates[i, RATE_DRHO]
+        mu_max[i] = rates[i, RATE_MU]
+        state[i, SOUND] = rates[i, RATE_SOUND]
