@@ -12,8 +12,10 @@ from pathlib import Path
 
 import numpy as np
 
-from .neighbour_lists import linked_groups
-from .particles import Kind
+from .kernels.fields import shepard_average
+from .kernels.smoothing import SUPPORT
+from .neighbour_lists import VerletList, linked_groups
+from .particles import Kind, ParticleSet
 
 FLUID = Kind.FLUID
 
@@ -179,3 +181,26 @@ def surface_profile(snapshot: dict, x0: float, x1: float, dx: float, radius: flo
     ok = (k >= 0) & (k < len(edges))
     np.fmax.at(top, k[ok], pos[ok, 1])
     return edges, top
+
+
+def pressure_noise(snapshot: dict, h: float, kernel: int) -> float:
+    """RMS over the fluid particles of p_i - <p>_i, the particle's pressure minus
+    the Shepard kernel average of the fluid pressure around it (itself included,
+    support 2h): the part of the pressure field that varies from particle to
+    particle, which a smooth field does not have (Pa; 0 for no fluid)."""
+    fluid = snapshot["kind"] == FLUID
+    n = int(fluid.sum())
+    if n == 0:
+        return 0.0
+    pos = np.ascontiguousarray(snapshot["position"][fluid], dtype=np.float64)
+    p = np.ascontiguousarray(snapshot["pressure"][fluid], dtype=np.float64)
+    volume = snapshot["mass"][fluid] / snapshot["density"][fluid]
+    ids = np.arange(n, dtype=np.int64)
+    points = ParticleSet(pos, np.zeros_like(pos), np.ones(n), np.ones(n), ids,
+                         np.zeros(n, dtype=np.int8))
+    near = VerletList(SUPPORT * h, 0.0, True, (0.0, 0.0), SUPPORT * h)
+    near.build(points, points)
+    average = np.empty(n)
+    shepard_average(n, pos, p, np.ascontiguousarray(volume, dtype=np.float64), near.count,
+                    near.table, h, kernel, average)
+    return float(np.sqrt(np.mean((p - average) ** 2)))

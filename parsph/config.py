@@ -127,6 +127,9 @@ class PhysicsConfig:
         AUTO, "water depth in c0 and D, m; 'auto' = height of the water's top above the lowest wall",
         gt=0.0, auto=True)
     alpha: float = number(0.01, "Monaghan artificial viscosity, linear term", ge=0.0)
+    viscosity: float = number(
+        0.0, "kinematic viscosity of the laminar viscous term (Morris et al. 1997), m^2/s; "
+        "0 = off (inviscid, the seed paper); water at 20 C: 1.0e-6", ge=0.0)
     beta: float = number(0.0, "Monaghan artificial viscosity, quadratic term", ge=0.0)
     density_diffusion: float = number(
         0.0, "delta of the delta-SPH density diffusion (Molteni & Colagrossi 2009, hydrostatic "
@@ -150,6 +153,10 @@ class BoundaryConfig:
         AUTO, "Lennard-Jones D, m^2/s^2; 'auto' = 2 g depth (the paper's D ~ v^2)",
         gt=0.0, auto=True)
     p1: float = number(4.0, "Lennard-Jones repulsive exponent", gt=0.0)
+    slip: str = text("free", "the laminar viscous term at the walls: 'free' (free slip, no "
+                     "wall drag) or 'no_slip' (the wall particles' velocity, the wall's, enters "
+                     "the term; dummy and dynamic walls, with physics.viscosity > 0)",
+                     choices=("free", "no_slip"))
     p2: float = number(2.0, "Lennard-Jones attractive exponent (p2 < p1)", gt=0.0)
 
 
@@ -547,6 +554,16 @@ def parse_case(data: dict) -> CaseConfig:
     case = _resolve_walls(_build(CaseConfig, data, ""))
     check_geometry(case)
     method = METHODS[case.boundary.method]
+    if case.boundary.slip == "no_slip":
+        if not method.in_sums:
+            allowed = ", ".join(m.name for m in METHODS.values() if m.in_sums)
+            raise CaseError(f"boundary.slip = 'no_slip': not with boundary.method = "
+                            f"{method.name!r} (its walls are a force, not particles in the "
+                            f"sums); use boundary.method = one of {allowed}, or "
+                            f"boundary.slip = 'free'")
+        if case.physics.viscosity == 0.0:
+            raise CaseError("boundary.slip = 'no_slip': needs physics.viscosity > 0 (the "
+                            "laminar term carries the walls' drag; water: 1.0e-6 m^2/s)")
     if case.time.scheme == "kick_drift_kick" and method.wall_state:
         allowed = ", ".join(m.name for m in METHODS.values() if not m.wall_state)
         raise CaseError(f"time.scheme = 'kick_drift_kick': not with boundary.method = "

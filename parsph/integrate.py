@@ -33,13 +33,15 @@ def stable_dt(par: Parameters, r: RateEvaluator, n_owned: int, cfl: float,
     """Local stable step (Monaghan & Kos 1999):
 
         dt = min( cfl min_i h / (c_i + max_j |h v_ij . r_ij / (r_ij^2 + 0.01 h^2)|),
-                  force_factor min_i sqrt(h / |a_i|) )
+                  force_factor min_i sqrt(h / |a_i|),
+                  0.125 h^2 / nu )     (the laminar term's limit, Morris et al. 1997)
 
     ``inf`` when this rank owns no fluid (the global minimum is taken by the caller).
     """
     if n_owned == 0:
         return math.inf
-    return stepping.stable_dt(n_owned, par.h, r.acc, r.state, r.mu_max, cfl, force_factor)[0]
+    local = stepping.stable_dt(n_owned, par.h, r.acc, r.state, r.mu_max, cfl, force_factor)[0]
+    return min(local, par.viscous_dt_limit)
 
 
 def next_on_grid(t: float, interval: float) -> int:
@@ -59,7 +61,7 @@ def initial_dt_limit(par: Parameters, max_density: float, cfl: float, force_fact
     limit = cfl * par.h / c_max
     if par.gravity > 0.0:
         limit = min(limit, force_factor * math.sqrt(par.h / par.gravity))
-    return limit
+    return min(limit, par.viscous_dt_limit)
 
 
 def make_stepper(scheme: str, evaluator: RateEvaluator, fluid: ParticleSet, refresh_halo,

@@ -41,6 +41,8 @@ class Parameters:
     wall_layers: int
     kernel: int
     delta: float
+    kinematic_viscosity: float = 0.0
+    slip: str = "free"
 
     @property
     def support(self) -> float:
@@ -65,7 +67,16 @@ class Parameters:
                             self.rho0 * self.c0 * self.c0 / self.gamma)
 
     def viscosity(self) -> records.Viscosity:
-        return records.Viscosity(self.alpha, self.beta, self.with_viscosity)
+        nu = self.kinematic_viscosity
+        return records.Viscosity(self.alpha, self.beta, self.with_viscosity, nu,
+                                 nu if self.slip == "no_slip" else 0.0)
+
+    @property
+    def viscous_dt_limit(self) -> float:
+        """The laminar term's diffusion limit dt <= 0.125 h^2 / nu (Morris et al.
+        1997); inf without it."""
+        nu = self.kinematic_viscosity
+        return 0.125 * self.h * self.h / nu if nu > 0.0 else math.inf
 
     def flow(self) -> records.Flow:
         """Gravity along -y, and the delta-SPH constants."""
@@ -213,7 +224,8 @@ def resolve_parameters(case: CaseConfig) -> Parameters:
                       gravity=ph.gravity, depth=depth, c0=c0, alpha=ph.alpha, beta=ph.beta,
                       wall_spacing=spacing, r0=r0, strength=strength, p1=bd.p1, p2=bd.p2,
                       boundary=bd.method, wall_layers=layers,
-                      kernel=KERNELS[case.particles.kernel], delta=ph.density_diffusion)
+                      kernel=KERNELS[case.particles.kernel], delta=ph.density_diffusion,
+                      kinematic_viscosity=ph.viscosity, slip=bd.slip)
 
 
 def lattice(lo: float, hi: float, dx: float) -> np.ndarray:

@@ -24,7 +24,7 @@ measured against a reference that does not come from the code:
                   same variant (self-convergence, not a reference)
 
 The variant ``paper`` (the case as it is) always runs; ``--variant`` adds
-built-in ones (delta, wendland, dummy, dynamic, kdk) or NAME=KEY=VAL,KEY=VAL of your own.
+built-in ones (delta, wendland, dummy, dynamic, kdk, viscous) or NAME=KEY=VAL,KEY=VAL of your own.
 A run that exits with a nonzero status (refused case, stability guard,
 timeout) is a row whose outcome is ``stopped: <its last stderr line>``, with
 empty errors. Writes DIR/SCENE.csv and DIR/SCENE.png (error against the loop
@@ -71,6 +71,8 @@ BUILTIN_VARIANTS = {
     "dummy": ["boundary.method=dummy"],
     "dynamic": ["boundary.method=dynamic"],
     "kdk": ["time.scheme=kick_drift_kick"],
+    # water's own viscosity with no-slip walls (Morris et al. 1997), dummy walls
+    "viscous": ["physics.viscosity=1e-6", "boundary.method=dummy", "boundary.slip=no_slip"],
 }
 
 RUN_COLUMNS = ["scene", "variant", "dx", "ranks", "particles", "fluid_particles", "steps",
@@ -79,10 +81,122 @@ RUN_COLUMNS = ["scene", "variant", "dx", "ranks", "particles", "fluid_particles"
 
 # --------------------------------------------------------------------------- scenes
 
+def pressure_noise(path, t0, t1):
+    """The mean over the snapshots in [t0, t1] of the fluid's particle-to-particle
+    pressure noise (:func:`parsph.analysis.pressure_noise`), relative to
+    rho0 g depth."""
+    from parsph.analysis import pressure_noise as noise
+    from parsph.io import read_snapshot, read_times
+    par = read_attrs(path, "/parameters")
+    values = [noise(read_snapshot(path, k), float(par["h"]), int(par["kernel"]))
+              for k, t in enumerate(read_times(path)) if t0 - 1e-9 <= t <= t1 + 1e-9]
+    if not values:
+        return float("nan")
+    return float(np.mean(values)) / (float(par["rho0"]) * float(par["gravity"]) *
+                                     float(par["depth"]))
+
+
 def dam_break_errors(path):
     from dam_break_front import evaluate
     r = evaluate(path)
-    return {"front_rms_raw": r["raw"], "front_rms_shifted": r["shifted"]}, {"shift_T": r["shift"]}
+    return ({"front_rms_raw": r["raw"], "front_rms_shifted": r["shifted"]},
+            {"shift_T": r["shift"], "pressure_noise": pressure_noise(path, 0.1, 0.5),
+             # the front's history, for the estimate of the converged front (not written)
+             "_front": (r["t"], r["x"] / r["width"], r["width"], r["gravity"])})
+
+
+def richardson(coarse, middle, fine, ratio=2.0):
+    """Richardson estimate from three solutions at spacings r^2 h, r h, h (arrays on
+    the same points): (observed order p, extrapolated solution), or (p, None)
+    when the differences do not shrink (p <= 0 or not finite)."""
+    d_cm = math.sqrt(np.mean((coarse - middle) ** 2))
+    d_mf = math.sqrt(np.mean((middle - fine) ** 2))
+    if d_mf == 0.0 or d_cm == 0.0:
+        return float("nan"), None
+    p = math.log(d_cm / d_mf) / math.log(ratio)
+    if not (math.isfinite(p) and p > 0.0):
+        return p, None
+    return p, fine + (fine - middle) / (ratio ** p - 1.0)
+
+
+def halving_ladder(rows, variant, needed):
+    """The variant's successful rows that have every key of ``needed``, coarse to
+    fine, if the three finest halve dx step by step; else []."""
+    ok = sorted((r for r in rows if r["variant"] == variant and r["outcome"] == "ok"
+                 and all(r.get(k) is not None for k in needed)), key=lambda r: -r["dx"])
+    if len(ok) < 3 or not all(math.isclose(a["dx"], 2.0 * b["dx"])
+                              for a, b in zip(ok[-3:-1], ok[-2:])):
+        return []
+    return ok
+
+
+def scalar_numerics(rows, value, reference, name):
+    """Per variant, from a measured scalar ``value`` at the three finest halving dx:
+    its converged estimate (Richardson), each run's error against it
+    (``NAME_numerics``), the observed order (``NAME_order``), and the outside
+    reference's error of the estimate (``NAME_model``: the model's error, the
+    numerics taken out). Nothing is set where the values do not converge
+    monotonically."""
+    for variant in dict.fromkeys(r["variant"] for r in rows):
+        ok = halving_ladder(rows, variant, [value])
+        if not ok:
+            continue
+        c, m, f = (r[value] for r in ok[-3:])
+        p, converged = richardson(np.array([c]), np.array([m]), np.array([f]))
+        if (c - m) * (m - f) < 0.0:   # oscillating: the extrapolation has no direction
+            converged = None
+        for r in ok:
+            r[f"{name}_order"] = p
+            if converged is not None:
+                r[f"{name}_numerics"] = abs(r[value] / converged[0] - 1.0)
+                r[f"{name}_model"] = abs(converged[0] / reference - 1.0)
+
+
+def wave_maker_finish(rows):
+    from wave_maker_bore import piston_bore
+    h1, W = piston_bore(0.8, 0.05)
+    scalar_numerics(rows, "h1", h1, "h1")
+    scalar_numerics(rows, "W", W, "W")
+
+
+def sloshing_finish(rows):
+    scalar_numerics(rows, "f1_hz", sloshing_frequency(), "f1")
+
+
+def dam_break_finish(rows):
+    """The error of the numerics: each run's front against the converged front of
+    its variant, estimated by Richardson extrapolation from the three finest runs
+    (spacings halving; T <= 3.3), and the experiment's error of that estimate
+    (the model's error, the numerics taken out)."""
+    from dam_break_front import T_MAX
+    from parsph.analysis import front_errors, read_reference
+    ref = read_reference()
+    keep_ref = ref["T"] <= T_MAX
+    for variant in dict.fromkeys(r["variant"] for r in rows):
+        ok = halving_ladder(rows, variant, ["_front"])
+        if not ok:
+            continue
+        t, _, width, gravity = ok[-1]["_front"]
+        T = t * math.sqrt(gravity / width)
+        window = T <= T_MAX
+        fronts = []
+        for r in ok:
+            tr, z = r["_front"][0], r["_front"][1]
+            if len(tr) != len(t) or not np.allclose(tr, t):
+                break
+            fronts.append(z[window])
+        if len(fronts) != len(ok):
+            continue
+        p, converged = richardson(*fronts[-3:])
+        for r, z in zip(ok, fronts):
+            r["front_order"] = p
+            if converged is not None:
+                r["front_numerics"] = math.sqrt(np.mean((z - converged) ** 2))
+        if converged is not None:
+            raw, _, shifted = front_errors(t[window], converged * width, width, gravity,
+                                           ref["T"][keep_ref], ref["Z"][keep_ref])
+            for r in ok:
+                r["model_front_raw"], r["model_front_shifted"] = raw, shifted
 
 
 def still_water_errors(path, settle=0.5):
@@ -181,8 +295,11 @@ SCENES = {
     "dam_break": Scene(
         ["output.interval=0.005"],
         {"front_rms_raw": "front RMS error in Z, raw",
-         "front_rms_shifted": "front RMS error in Z, after best time shift"},
-        ["shift_T"], dam_break_errors,
+         "front_rms_shifted": "front RMS error in Z, after best time shift",
+         "front_numerics": "front RMS in Z against the variant's converged front\n"
+                           "(Richardson, three finest runs): the numerics' error"},
+        ["shift_T", "pressure_noise", "front_order", "model_front_raw",
+         "model_front_shifted"], dam_break_errors, finish=dam_break_finish,
         title="Dam break: surge front against Martin & Moyce (1952), T <= 3.3",
         anchors=DAM_BREAK_ANCHORS),
     "still_water": Scene(
@@ -192,14 +309,19 @@ SCENES = {
         title="Still water: hydrostatic pressure"),
     "wave_maker": Scene(
         ["time.end=0.32"],
-        {"h1_error": "|h1 / h1_piston - 1|", "W_error": "|W / W_piston - 1|"},
-        ["h1", "W"], wave_maker_errors,
+        {"h1_error": "|h1 / h1_piston - 1|", "W_error": "|W / W_piston - 1|",
+         "h1_numerics": "|h1 / h1_converged - 1| (Richardson, three finest)",
+         "W_numerics": "|W / W_converged - 1| (Richardson, three finest)"},
+        ["h1", "W", "h1_order", "W_order", "h1_model", "W_model"], wave_maker_errors,
+        finish=wave_maker_finish,
         title="Wave maker: bore against the piston solution (Stoker 1957)"),
     "sloshing": Scene(
         ["time.end=6", "output.interval=0.02", "motions.tank.kind=constant",
          "motions.tank.velocity=[0.1,0]", "motions.tank.duration=0.2"],
-        {"f1_error": "|f1 / f1_linear - 1|"},
-        ["f1_hz", "amplitude"], sloshing_errors,
+        {"f1_error": "|f1 / f1_linear - 1|",
+         "f1_numerics": "|f1 / f1_converged - 1| (Richardson, three finest)"},
+        ["f1_hz", "amplitude", "f1_order", "f1_model"], sloshing_errors,
+        finish=sloshing_finish,
         title="Sloshing: first natural frequency against linear theory"),
     "gravity_wave": Scene(
         ["time.end=0.55"],

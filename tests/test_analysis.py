@@ -5,8 +5,9 @@ import numpy as np
 import pytest
 
 from parsph.analysis import (behind, displacement, front_errors, hydrostatic_errors,
-                             read_reference, surface_elevation, surface_profile, surge_front,
-                             wall_displacement)
+                             pressure_noise, read_reference, surface_elevation, surface_profile,
+                             surge_front, wall_displacement)
+from parsph.kernels.smoothing import CUBIC_SPLINE
 from parsph.particles import Kind
 
 DX = 0.01
@@ -103,3 +104,22 @@ def test_displacements_by_id():
     assert wall_displacement(later, first) == pytest.approx([0.15, 0.2])
     first["kind"] = np.full(3, Kind.FIXED_WALL)
     assert (wall_displacement(later, first) == 0).all()
+
+
+def test_pressure_noise_sees_particle_to_particle_noise_not_a_smooth_field():
+    pos = block(0.0, 0.4, 0.0, 0.3)
+    n = len(pos)
+    rho = np.full(n, 1000.0)
+    common = dict(mass=1000.0 * DX * DX * np.ones(n), density=rho)
+    h = 1.3 * DX
+    smooth = 1000.0 * 9.81 * (0.3 - pos[:, 1])          # hydrostatic, 2943 Pa at the floor
+    assert pressure_noise(snapshot(pos, pressure=smooth, **common), h, CUBIC_SPLINE) < 15.0
+    # +-100 Pa alternating from particle to particle (a checkerboard): the kernel
+    # average of the 3 x 3 neighbourhood nearly cancels it, the particle keeps its own
+    ix = np.round(pos[:, 0] / DX - 0.5).astype(int)
+    iy = np.round(pos[:, 1] / DX - 0.5).astype(int)
+    checker = 100.0 * (-1.0) ** (ix + iy)
+    noisy = pressure_noise(snapshot(pos, pressure=smooth + checker, **common), h, CUBIC_SPLINE)
+    assert 90.0 < noisy < 115.0
+    assert pressure_noise(snapshot(pos[:0], pressure=smooth[:0], mass=common["mass"][:0],
+                                   density=rho[:0]), h, CUBIC_SPLINE) == 0.0

@@ -34,9 +34,19 @@ def test_scheme_that_cannot_advance_the_walls_is_refused(tmp_path):
     assert "predictor_corrector" in line
 
 
+def test_no_slip_needs_walls_in_the_sums_and_a_viscosity(tmp_path):
+    check_refusal(tmp_path, CASES / "dam_break.yaml",
+                  ["boundary.slip=no_slip", "physics.viscosity=1e-6"],
+                  "boundary.slip = 'no_slip'", "boundary.method = 'lennard_jones'",
+                  "dummy, dynamic")
+    check_refusal(tmp_path, CASES / "dam_break.yaml",
+                  ["boundary.slip=no_slip", "boundary.method=dummy"],
+                  "boundary.slip = 'no_slip'", "physics.viscosity > 0")
+
+
 @pytest.mark.parametrize("override,words", [
     # unknown keys, at any depth, with their dotted path
-    ("physics.viscosity=0.1", ["physics.viscosity", "unknown key", "alpha"]),
+    ("physics.viscocity=0.1", ["physics.viscocity", "unknown key", "alpha"]),
     ("timing.end=1", ["timing", "unknown key"]),
     ("walls.0.thickness=1", ["walls[0].thickness", "unknown key"]),
     # wrong types

@@ -16,11 +16,13 @@ class MethodInfo:
     spacing_in_dx: float
     #: the wall particles carry a state that the time scheme advances (their density)
     wall_state: bool = False
+    #: the wall particles take part in the SPH sums (they can carry a no-slip drag)
+    in_sums: bool = True
 
 
 METHODS = {m.name: m for m in (
     MethodInfo("lennard_jones", "lennard_jones",
-               "one row of repulsive wall particles (the seed paper)", 0.5),
+               "one row of repulsive wall particles (the seed paper)", 0.5, in_sums=False),
     MethodInfo("dummy", "dummy",
                "layers of wall particles in the SPH sums, pressure extrapolated from the "
                "fluid (Adami et al. 2012)", 1.0),

@@ -12,7 +12,14 @@ with Monaghan's artificial viscosity, for v_ij . r_ij < 0,
     Pi_ij = (-alpha c_ij mu_ij + beta mu_ij^2) / rho_ij,
     mu_ij = h v_ij . r_ij / (r_ij^2 + 0.01 h^2),
 
-bars (c_ij, rho_ij) being pair means. The optional density diffusion D_i is
+bars (c_ij, rho_ij) being pair means, and, optionally, the laminar viscous
+term of Morris et al. (1997) with kinematic viscosity nu (mu = rho nu):
+
+    d v_i / dt += sum_j m_j nu (rho_i + rho_j) / (rho_i rho_j)
+                  r_ij . grad_i W_ij / (r_ij^2 + 0.01 h^2) v_ij,
+
+which with wall particles (``WALL_PAIRS``) takes the walls' viscosity
+``wall_nu`` (0: free slip). The optional density diffusion D_i is
 the delta-SPH term of Molteni & Colagrossi (2009) with the hydrostatic part
 taken out as Fourtakas et al. (2019) do, so still water is left alone:
 
@@ -83,6 +90,8 @@ def pair_rates(n_owned, own, other, count, table, kern, visc, flow, mode, no_ten
     alpha = visc.alpha
     beta = visc.beta
     with_viscosity = visc.on
+    nu = visc.wall_nu if adding else visc.nu
+    laminar = nu > 0.0
     width = max(table.shape[1], 1)
     # particles in blocks, each with its own scratch (one allocation per block)
     n_blocks = (n_owned + BLOCK - 1) // BLOCK
@@ -118,6 +127,7 @@ def pair_rates(n_owned, own, other, count, table, kern, visc, flow, mode, no_ten
             sum_diff = 0.0
             ax = 0.0
             ay = 0.0
+            nu_i = nu / rhoi
             for a in range(k):
                 dx = s[_DX, a]
                 dy = s[_DY, a]
@@ -149,6 +159,12 @@ def pair_rates(n_owned, own, other, count, table, kern, visc, flow, mode, no_ten
                 coef *= mj * f
                 ax -= coef * dx
                 ay -= coef * dy
+                if laminar:
+                    # nu (rho_i + rho_j) / (rho_i rho_j) = nu / rho_j + nu / rho_i; a
+                    # dry dummy wall particle has m_j = rho_j = 0 (the floor keeps 0 / 0 out)
+                    lam = mj * f * r2 / (r2 + eta2) * (nu_i + nu / max(rhoj, 1e-6 * rhoi))
+                    ax += lam * s[_DVX, a]
+                    ay += lam * s[_DVY, a]
                 # |mu| kept for the maximum below: a max in this loop would stop
                 # the compiler from vectorising it
                 s[_DX, a] = abs(mu) if t > 0.0 else 0.0

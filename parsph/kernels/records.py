@@ -16,8 +16,10 @@ Smoothing = namedtuple("Smoothing", "kind h inv_h grad_norm support eta2")
 #: Tait's law: P = b ((rho / rho0)^gamma - 1), b = rho0 c0^2 / gamma.
 Tait = namedtuple("Tait", "rho0 c0 gamma b")
 
-#: Monaghan's artificial viscosity; ``on`` is False when alpha = beta = 0.
-Viscosity = namedtuple("Viscosity", "alpha beta on")
+#: Monaghan's artificial viscosity (``on`` is False when alpha = beta = 0), and
+#: the laminar term's kinematic viscosity among fluid particles (``nu``) and
+#: between fluid and wall particles (``wall_nu``: 0 for free slip); 0 = off.
+Viscosity = namedtuple("Viscosity", "alpha beta on nu wall_nu")
 
 #: Body force (gx, gy) and the delta-SPH diffusion: ``diffusion`` = 2 delta h c0
 #: (0 = off), ``hydro`` = rho0 / c0^2 (the linearised hydrostatic density).
