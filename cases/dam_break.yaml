@@ -8,6 +8,12 @@
 # The paper steps with a fixed dt = 1e-4 s. At dx = 0.005 m, h = 1.3 dx and
 # c0 = 10 sqrt(2 g 0.3) = 24.3 m/s the acoustic limit 0.25 h / c0 is 6.7e-5 s,
 # so a fixed 1e-4 s is refused; the stable step is taken each step instead.
+#
+# For pressures and loads add --set physics.density_diffusion=0.1: the paper's
+# method gives a pressure field whose particle-to-particle noise is 0.7 rho0 g H
+# at this dx (0.44 at 2.5 mm), density diffusion 0.08 (0.04); see the README's
+# "Error against run time". --set time.scheme=kick_drift_kick gives the same
+# front in 0.65 of the time (one evaluation of the rates per step).
 name: dam_break
 time:
   end: 0.6          # s; the Martin & Moyce data end at T = t sqrt(g/a) = 3.32, t = 0.58 s

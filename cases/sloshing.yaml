@@ -21,12 +21,24 @@
 # Not yet enough at this file's dx = 2.5 mm: run to 5 s on 2 ranks, the guard
 # stopped it at t = 1.80 s (1307 kg/m^3 at x = 0.60 m, y = 0.08 m; the finer
 # run's fastest particles reached 12.7 m/s). The main job's 1 s is not affected.
+# Density diffusion also makes the wall pressures readable: in the dam break
+# it cuts the particle-to-particle pressure noise tenfold (README, "Error
+# against run time"); keep it for loads.
+#
+# Also not the paper's: the kick-drift-kick step (velocity Verlet, one
+# evaluation of the rates per step instead of the predictor-corrector's two).
+# At this dx over the main job's 1 s on 2 ranks it took 166 s against 246 s,
+# the elevations at the walls within 4 mm RMS of the predictor-corrector's
+# (ranges 0.34 and 0.45 m), largest density deviation 0.160 against 0.148; at
+# dx = 5 mm it also runs to 5 s (0.182). It cannot be used with dynamic walls.
 # The paper's settings: --set physics.sound_speed_factor=10
 #                       --set physics.density_diffusion=0
+#                       --set time.scheme=predictor_corrector
 name: sloshing
 time:
   end: 1.0
   dt: auto
+  scheme: kick_drift_kick
 particles:
   dx: 0.0025
 physics:

@@ -82,7 +82,8 @@ CATALOGUE = [
     StiffCase("slosh_10s", "sloshing tank at 2 Hz for 10 s (dx = 1 cm), the paper's c0 and "
               "no density diffusion", "sloshing",
               ("particles.dx=0.01", "time.end=10", "output.interval=0.05",
-               "physics.sound_speed_factor=10", "physics.density_diffusion=0"),
+               "physics.sound_speed_factor=10", "physics.density_diffusion=0",
+               "time.scheme=predictor_corrector"),
               quick=("particles.dx=0.02", "time.end=2"), fixed_walls=False),
     StiffCase("hump_2h", "hump twice the still depth (gravity wave)", "gravity_wave",
               ("fluid.0.hump_height=0.3", "particles.dx=0.005"),

@@ -69,7 +69,8 @@ BUILTIN_VARIANTS = {
     "delta": ["physics.density_diffusion=0.1"],
     "wendland": ["particles.kernel=wendland_c2", "particles.h_factor=2.0"],
     "dummy": ["boundary.method=dummy"],
-    "dynamic": ["boundary.method=dynamic"],
+    # dynamic walls need the predictor-corrector (a case may choose the other scheme)
+    "dynamic": ["boundary.method=dynamic", "time.scheme=predictor_corrector"],
     "kdk": ["time.scheme=kick_drift_kick"],
     # water's own viscosity with no-slip walls (Morris et al. 1997), dummy walls
     "viscous": ["physics.viscosity=1e-6", "boundary.method=dummy", "boundary.slip=no_slip"],
@@ -130,18 +131,25 @@ def halving_ladder(rows, variant, needed):
     return ok
 
 
-def scalar_numerics(rows, value, reference, name):
+def scalar_numerics(rows, value, reference, name, resolution=None):
     """Per variant, from a measured scalar ``value`` at the three finest halving dx:
     its converged estimate (Richardson), each run's error against it
     (``NAME_numerics``), the observed order (``NAME_order``), and the outside
     reference's error of the estimate (``NAME_model``: the model's error, the
     numerics taken out). Nothing is set where the values do not converge
-    monotonically."""
+    monotonically, or where the two finest differ by no more than the
+    measurement resolves (``resolution(dx)``, in the value's units)."""
     for variant in dict.fromkeys(r["variant"] for r in rows):
+        for r in rows:   # computed afresh (a merged table is finished again)
+            if r["variant"] == variant:
+                for key in (f"{name}_order", f"{name}_numerics", f"{name}_model"):
+                    r.pop(key, None)
         ok = halving_ladder(rows, variant, [value])
         if not ok:
             continue
         c, m, f = (r[value] for r in ok[-3:])
+        if resolution is not None and abs(m - f) <= resolution(ok[-1]["dx"]):
+            continue
         p, converged = richardson(np.array([c]), np.array([m]), np.array([f]))
         if (c - m) * (m - f) < 0.0:   # oscillating: the extrapolation has no direction
             converged = None
@@ -156,7 +164,9 @@ def wave_maker_finish(rows):
     from wave_maker_bore import piston_bore
     h1, W = piston_bore(0.8, 0.05)
     scalar_numerics(rows, "h1", h1, "h1")
-    scalar_numerics(rows, "W", W, "W")
+    # W is the slope of fronts found in bins of dx at the snapshots of 0.2-0.3 s:
+    # it resolves about 3.5 dx per second
+    scalar_numerics(rows, "W", W, "W", resolution=lambda dx: 3.5 * dx)
 
 
 def sloshing_finish(rows):
@@ -684,6 +694,8 @@ def main(argv=None):
                  args.timeout, log=lambda m: print(m, flush=True), ladders=ladders)
     if args.merge:
         rows = merge_rows(read_csv(args.merge), rows)
+        if SCENES[args.scene].finish:
+            SCENES[args.scene].finish(rows)
     csv_path, png_path = out_dir / f"{args.scene}.csv", out_dir / f"{args.scene}.png"
     write_csv(rows, csv_path, args.scene)
     plot(rows, png_path, args.scene)

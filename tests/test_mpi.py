@@ -96,7 +96,7 @@ def test_dynamic_walls_bitwise(tmp_path):
     # halos, migration both ways, and the slabs rebalanced as the water spreads
     (4, "dam_break", ["particles.dx=0.01", "time.end=0.3", "output.interval=0.05"]),
     (3, "sloshing", ["particles.dx=0.02", "time.end=0.2", "output.interval=0.05",
-                     "boundary.method=dynamic"]),
+                     "boundary.method=dynamic", "time.scheme=predictor_corrector"]),
 ])
 def test_three_and_four_ranks_bitwise(tmp_path, ranks, case, sets):
     args = [CASES / f"{case}.yaml"]

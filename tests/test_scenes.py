@@ -128,9 +128,10 @@ def test_sloshing_at_2hz_runs_5s(tmp_path_factory):
 
 def test_sloshing_defaults_hold_at_5mm_past_the_papers_stop(tmp_path):
     # the headline scene at dx = 5 mm with its defaults (c0 = 15 sqrt(2 g h),
-    # density diffusion 0.1), on 2 ranks: with the paper's c0 and no diffusion
-    # the guard stopped it at t = 1.54 s (1302 kg/m^3 where the waves collide
-    # mid-tank); the defaults ran to 5 s with at most 15.5% density deviation
+    # density diffusion 0.1, kick-drift-kick), on 2 ranks: with the paper's c0
+    # and no diffusion the guard stopped it at t = 1.54 s (1302 kg/m^3 where the
+    # waves collide mid-tank); the defaults ran to 5 s with at most 18.2%
+    # density deviation (15.5% with the predictor-corrector)
     out = tmp_path / "sloshing.h5"
     r = launch.run(["-m", "parsph", CASES / "sloshing.yaml", "--output", out,
                     "--set", "particles.dx=0.005", "--set", "time.end=2.0",
