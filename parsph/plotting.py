@@ -87,9 +87,25 @@ def draw_frame(ax, path, snap: dict, color: str, vmin: float, vmax: float, exten
     starts, ends, _, _ = wall_lines(path, snap)
     for a, b in zip(starts, ends):
         ax.plot([a[0], b[0]], [a[1], b[1]], color="k", lw=0.8)
+    # squares: a marker this small looks the same either way, and draws faster
     sc = ax.scatter(pos[fluid, 0], pos[fluid, 1], s=size, c=field_values(snap, color),
-                    cmap=cmap, vmin=vmin, vmax=vmax, lw=0)
+                    cmap=cmap, vmin=vmin, vmax=vmax, lw=0, marker="s")
     ax.set_xlim(x0, x1)
     ax.set_ylim(y0, y1)
     ax.set_aspect("equal")
     return sc
+
+
+def update_frame(ax, path, snap: dict, color: str) -> None:
+    """Move what :func:`draw_frame` drew on ``ax`` to ``snap`` (the same particles
+    and walls, axes and scale kept): far cheaper than drawing it again, for
+    animations."""
+    fluid = snap["kind"] == Kind.FLUID
+    pos = snap["position"]
+    walls_sc, fluid_sc = ax.collections[:2]
+    walls_sc.set_offsets(pos[~fluid])
+    fluid_sc.set_offsets(pos[fluid])
+    fluid_sc.set_array(field_values(snap, color))
+    starts, ends, _, _ = wall_lines(path, snap)
+    for line, a, b in zip(ax.lines, starts, ends):
+        line.set_data([a[0], b[0]], [a[1], b[1]])

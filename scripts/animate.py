@@ -19,7 +19,7 @@ from pathlib import Path
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 
 from parsph.plotting import (LABELS, colour_range, draw_frame, frame_extent,  # noqa: E402
-                             snapshots_at)
+                             snapshots_at, update_frame)
 
 
 def animate(path, out, color="pressure", scale="hydrostatic", every=1, fps=20, xlim=None,
@@ -48,17 +48,22 @@ def animate(path, out, color="pressure", scale="hydrostatic", every=1, fps=20, x
                            layout="constrained")
     sc = draw_frame(ax, path, snaps[0], color, vmin, vmax, (x0, x1, y0, y1))
     fig.colorbar(sc, ax=ax, label=LABELS[color], extend="both", shrink=0.9)
+    title = ax.set_title(f"{Path(path).stem}   t = {float(snaps[0]['time']):.3f} s", fontsize=9)
+    # lay the figure out once: every frame has the same axes
+    fig.canvas.draw()
+    fig.set_layout_engine("none")
 
     def show(k):
-        ax.clear()
-        draw_frame(ax, path, snaps[k], color, vmin, vmax, (x0, x1, y0, y1))
-        ax.set_title(f"{Path(path).stem}   t = {float(snaps[k]['time']):.3f} s", fontsize=9)
-        return []
+        update_frame(ax, path, snaps[k], color)
+        title.set_text(f"{Path(path).stem}   t = {float(snaps[k]['time']):.3f} s")
 
     writer = (animation.PillowWriter(fps=fps) if out.suffix.lower() == ".gif"
               else animation.FFMpegWriter(fps=fps))
-    anim = animation.FuncAnimation(fig, show, frames=len(snaps), blit=False)
-    anim.save(str(out), writer=writer, dpi=dpi)
+    # one draw per frame (FuncAnimation draws each frame twice more)
+    with writer.saving(fig, str(out), dpi):
+        for k in range(len(snaps)):
+            show(k)
+            writer.grab_frame()
     plt.close(fig)
     return len(snaps)
 
