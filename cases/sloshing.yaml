@@ -18,9 +18,11 @@
 # stopped by the guard at t = 1.54 s (1302 kg/m^3 mid-tank), with diffusion
 # alone at 4.48 s; with both, the run reached 5 s with at most 15.5% density
 # deviation (c0 = 20 sqrt(2 g 0.15): 12.6%). The cost: 1.5 times the steps.
-# Not yet enough at this file's dx = 2.5 mm: run to 5 s on 2 ranks, the guard
-# stopped it at t = 1.80 s (1307 kg/m^3 at x = 0.60 m, y = 0.08 m; the finer
-# run's fastest particles reached 12.7 m/s). The main job's 1 s is not affected.
+# With the predictor-corrector that was not enough at this file's dx = 2.5 mm:
+# run to 5 s on 2 ranks, the guard stopped it at t = 1.80 s (1307 kg/m^3 at
+# x = 0.60 m, y = 0.08 m; fastest particles 12.7 m/s). With the kick-drift-kick
+# step below it runs to 5 s (largest density deviation 0.234; 0.19% of the
+# water spills over the walls and leaves as outflow).
 # Density diffusion also makes the wall pressures readable: in the dam break
 # it cuts the particle-to-particle pressure noise tenfold (README, "Error
 # against run time"); keep it for loads.
@@ -30,7 +32,8 @@
 # At this dx over the main job's 1 s on 2 ranks it took 166 s against 246 s,
 # the elevations at the walls within 4 mm RMS of the predictor-corrector's
 # (ranges 0.34 and 0.45 m), largest density deviation 0.160 against 0.148; at
-# dx = 5 mm it also runs to 5 s (0.182). It cannot be used with dynamic walls.
+# dx = 5 mm it also runs to 5 s (0.182). Dynamic walls need
+# --set time.scheme=predictor_corrector.
 # The paper's settings: --set physics.sound_speed_factor=10
 #                       --set physics.density_diffusion=0
 #                       --set time.scheme=predictor_corrector
