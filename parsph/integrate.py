@@ -72,6 +72,14 @@ def make_stepper(scheme: str, evaluator: RateEvaluator, fluid: ParticleSet, refr
     return PredictorCorrector(evaluator, refresh_halo, move_walls)
 
 
+def restore_owned(fluid: ParticleSet, pos, vel, rho) -> None:
+    """Put the owned fluid's state back to a step's start (nothing may have been
+    added or removed since)."""
+    n = fluid.n_owned
+    assert len(pos) == n, "the owned particles changed since the step started"
+    fluid.pos[:n], fluid.vel[:n], fluid.rho[:n] = pos, vel, rho
+
+
 class PredictorCorrector:
     """Advances the owned fluid particles (and the boundary method's own state,
     if it has one) by one step of length dt.
@@ -127,10 +135,7 @@ class PredictorCorrector:
         """Put the owned fluid (and the boundary's own state) back where the last
         step started (the guard's last good state); nothing may have been added
         or removed since."""
-        pos_start, vel_start, rho_start = self.step_start
-        n = fluid.n_owned
-        assert len(pos_start) == n, "the owned particles changed since the step started"
-        fluid.pos[:n], fluid.vel[:n], fluid.rho[:n] = pos_start, vel_start, rho_start
+        restore_owned(fluid, *self.step_start)
         if self.boundary is not None:
             self.boundary.undo()
 
@@ -157,12 +162,15 @@ class KickDriftKick:
         self.step_start = None
         #: the carried rates hold those of the current state (set on a restart)
         self.rates_valid = False
+        #: ``fluid.layout`` when the evaluator's arrays last held the carried rates
+        #: (None: they do not); they need copying back only after a layout change
+        self.rates_layout = None
         if "step_rates" not in fluid.FIELDS:
             fluid.add_field("step_rates", np.zeros((len(fluid), stepping.RATES_WIDTH)))
 
     def start_step(self, fluid: ParticleSet, halo_fresh: bool = False) -> None:
-        """Rates at t^n: evaluated on the first step, else those carried, put
-        back where the stable step reads them."""
+        """Rates at t^n: evaluated on the first step, else those carried (put
+        back where the stable step reads them if the particles moved in memory)."""
         ev, n = self.evaluator, fluid.n_owned
         if not self.rates_valid:
             if not halo_fresh:
@@ -170,9 +178,12 @@ class KickDriftKick:
             ev.evaluate(fluid)
             stepping.keep_rates(n, ev.acc, ev.drho_dt, ev.mu_max, ev.state, fluid.step_rates)
             self.rates_valid = True
+            self.rates_layout = fluid.layout
             return
-        ev.buffers_for(fluid)
-        stepping.take_rates(n, fluid.step_rates, ev.acc, ev.drho_dt, ev.mu_max, ev.state)
+        if fluid.layout != self.rates_layout:   # reordered, migrated, or a restart
+            ev.buffers_for(fluid)
+            stepping.take_rates(n, fluid.step_rates, ev.acc, ev.drho_dt, ev.mu_max, ev.state)
+            self.rates_layout = fluid.layout
 
     def finish_step(self, fluid: ParticleSet, dt: float, t: float = 0.0) -> None:
         """Kick and drift, evaluate at t^(n+1) (walls where they are then), kick."""
@@ -191,17 +202,18 @@ class KickDriftKick:
         stepping.kick(n, dt, vel_start, rho_start, rates_start, ev.acc, ev.drho_dt,
                       fluid.vel, fluid.rho)
         stepping.keep_rates(n, ev.acc, ev.drho_dt, ev.mu_max, ev.state, fluid.step_rates)
+        self.rates_layout = fluid.layout
 
     def settle(self, fluid: ParticleSet) -> None:
         """Halos and the boundary's wall values for the current state (the
         carried rates are left as they are)."""
         self.refresh_halo(fluid)
         self.evaluator.evaluate(fluid)
+        self.rates_layout = None
 
     def undo_step(self, fluid: ParticleSet) -> None:
         """Put the owned fluid and its carried rates back where the last step started."""
         pos_start, vel_start, rho_start, rates_start = self.step_start
-        n = fluid.n_owned
-        assert len(pos_start) == n, "the owned particles changed since the step started"
-        fluid.pos[:n], fluid.vel[:n], fluid.rho[:n] = pos_start, vel_start, rho_start
-        fluid.step_rates[:n] = rates_start
+        restore_owned(fluid, pos_start, vel_start, rho_start)
+        fluid.step_rates[: fluid.n_owned] = rates_start
+        self.rates_layout = None   # the evaluator holds the undone step's rates
