@@ -375,6 +375,30 @@ def _drop_close(points, tol):
     return np.array(kept, dtype=np.int64)
 
 
+def inner_neighbours(pos, normal, motion, ids, spacing: float) -> np.ndarray:
+    """Per wall particle, the id of the wall particle one spacing from it along
+    its normal, toward the water, in the same motion (its neighbour in the layer
+    before it; the nearest within 0.4 spacing of that point, where corners merged
+    two walls' layers), or -1: the first layer has none."""
+    cell = spacing
+    cells = {}
+    for k, p in enumerate(pos):
+        cells.setdefault((int(np.floor(p[0] / cell)), int(np.floor(p[1] / cell))), []).append(k)
+    inner = np.full(len(pos), -1, dtype=np.int64)
+    tol2 = (0.4 * spacing) ** 2
+    for k in range(len(pos)):
+        target = pos[k] + spacing * normal[k]
+        kx, ky = int(np.floor(target[0] / cell)), int(np.floor(target[1] / cell))
+        best = tol2
+        for cx in (kx - 1, kx, kx + 1):
+            for cy in (ky - 1, ky, ky + 1):
+                for j in cells.get((cx, cy), ()):
+                    d2 = float(np.sum((pos[j] - target) ** 2))
+                    if d2 < best and motion[j] == motion[k] and j != k:
+                        best, inner[k] = d2, ids[j]
+    return inner
+
+
 def build_walls(lines: WallLines, par: Parameters, method, first_id: int,
                 surface) -> ParticleSet:
     """Wall particles where the boundary method puts them (``method.wall_points``),
@@ -397,6 +421,8 @@ def build_walls(lines: WallLines, par: Parameters, method, first_id: int,
     extra = {"normal": normal, "motion": motion.astype(np.int64), "origin": pos.copy()}
     if method.uses_wall_acceleration:
         extra["acc"] = np.zeros_like(pos)
+    if method.uses_inner_neighbours:
+        extra["inner"] = inner_neighbours(pos, normal, motion, ids, par.wall_spacing)
     return ParticleSet(pos, np.zeros_like(pos), rho, np.full(n, method.wall_mass(par)), ids,
                        kind, extra=extra)
 

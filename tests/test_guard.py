@@ -361,6 +361,25 @@ def test_dummy_walls_hold_the_dam_break_front(tmp_path):
     assert s["largest_density_deviation"] < 0.1   # 0.08 measured at this coarse dx
 
 
+@pytest.mark.slow
+def test_dummy_walls_hold_the_column_corner_at_5mm(tmp_path):
+    # the column's top corner slides down the left wall; at the free surface the
+    # second and third wall layers saw no water as high as themselves and were
+    # dry, and a corner particle that reached the first layer (between two of its
+    # particles) went on through: the guard stopped this run at t = 0.138 s
+    # (particle 2760, 2.5 mm behind the line). Wetness carried along the normal
+    # from the first layer holds it: the deepest approach is then 0.73 mm behind
+    # the line (0.15 dx), bounded here at 0.3 dx, well before the first layer
+    dx = 0.005
+    out = tmp_path / "run.h5"
+    r = run_cli(DAM, "--output", out, "--set", "boundary.method=dummy",
+                "--set", "time.end=0.3", "--set", "output.interval=0.05")
+    assert r.returncode == 0, r.stderr
+    assert len(snapshot_names(out)) == 7           # t = 0, 0.05, ..., 0.3
+    s = read_attrs(out, "summary")
+    assert -0.3 * dx < s["closest_wall_approach"] < 0.5 * dx
+
+
 def test_dummy_walls_hold_a_moving_plate(tmp_path):
     # the jet an impulsive plate throws up its face is below zero pressure: with
     # no tension across the wall it is not drawn into the plate

@@ -96,10 +96,11 @@ def test_sloshing_first_natural_frequency(tmp_path_factory, method):
     # a short small push (0.1 m/s for 0.2 s, 2 cm), then the tank rests: free
     # sloshing. With dummy walls and the paper's settings the guard stopped this
     # run at t = 2.07 s (a surface particle through the left wall); with the
-    # case's defaults it runs the 6 s, but a surface particle at the right wall
-    # still sinks up to 0.31 dx behind the wall's line (around t = 0.8-0.9 s and
-    # 2.1-2.2 s; the first dummy layer is 0.5 dx behind it, where the guard
-    # stops a run): bounded here at 0.4 dx, a defect not yet fixed
+    # case's defaults it ran the 6 s, but surface particles at the walls sank up
+    # to 0.3 dx behind the wall lines (t = 2.2 s and 3.6 s): the wall particle
+    # level with them was dry (no water as high as itself less half a spacing).
+    # With a spacing's tolerance no fluid goes behind a line (closest 0.25 dx
+    # in front of it), and f1 is 0.3% from theory instead of 0.9%.
     path = run(tmp_path_factory, "sloshing", "particles.dx=0.01", "time.end=6",
                "output.interval=0.02", "motions.tank.kind=constant",
                "motions.tank.velocity=[0.1,0]", "motions.tank.duration=0.2",
@@ -117,7 +118,7 @@ def test_sloshing_first_natural_frequency(tmp_path_factory, method):
     assert f1 == pytest.approx(0.586, abs=1e-3)
     assert amplitude > 0.005          # a real oscillation, well above the particle noise
     assert f == pytest.approx(f1, rel=0.05)
-    assert_walls_hold(path, depth=0.4 * 0.01 if method == "dummy" else 0.0)
+    assert_walls_hold(path, depth=0.0)
 
 
 def test_sloshing_at_2hz_runs_5s(tmp_path_factory):

@@ -31,6 +31,8 @@ class BoundaryMethod:
     #: the density and pressure written for wall particles change during the run
     #: (if not, fixed walls are written once, not in every snapshot)
     wall_fields_vary = False
+    #: the walls carry ``inner``: the id of their neighbour one layer nearer the water
+    uses_inner_neighbours = False
 
     # ------------------------------------------------------------------ set-up
     @classmethod

@@ -23,28 +23,34 @@ from .catalogue import METHODS
 class DummyWalls(LayeredWalls):
     info = METHODS["dummy"]
     uses_wall_acceleration = True
+    uses_inner_neighbours = True
 
     def __init__(self, par, walls, skin, origin):
         super().__init__(par, walls, skin, origin)
-        self.constants = DummyWall(par.wall_spacing ** 2, 0.5 * par.wall_spacing)
+        self.constants = DummyWall(par.wall_spacing ** 2, 1.0 * par.wall_spacing)
         self.wall_p = np.zeros(0)
         self.faces_down = np.zeros(0, dtype=np.bool_)
+        self.inner = np.zeros(0, dtype=np.int64)
+        self.wet = np.zeros(0, dtype=np.bool_)
 
     def resize(self, n_walls: int) -> None:
         super().resize(n_walls)
         if len(self.wall_p) != n_walls:
             self.wall_p = np.zeros(n_walls)
+        if len(self.wet) != n_walls:
+            self.wet = np.zeros(n_walls, dtype=np.bool_)
         # normals point into the water; a wall facing down is a ceiling
         self.faces_down = self.walls.normal[:, 1] < -0.5
+        self.inner = local_entries(self.walls.ids, self.walls.inner)
 
     def add_rates(self, fluid, ev) -> None:
         walls, rows = self.walls, self.wall_state
         rows[:, 0:2] = walls.pos
         rows[:, 2:4] = walls.vel
         near = self.walls_to_fluid
-        kernels.wall_state(len(walls), rows, walls.acc, self.faces_down, ev.state, ev.pressure,
-                           near.count, near.table, ev.kern, ev.eos, ev.flow, self.constants,
-                           self.wall_p)
+        kernels.wall_state(len(walls), rows, walls.acc, self.faces_down, self.inner, ev.state,
+                           ev.pressure, near.count, near.table, ev.kern, ev.eos, ev.flow,
+                           self.constants, self.wet, self.wall_p)
         near = self.fluid_to_walls
         pair_rates(fluid.n_owned, ev.state, rows, near.count, near.table, ev.kern, ev.visc,
                    ev.flow, WALL_PAIRS, True, ev.drho_dt, ev.acc, ev.mu_max)
@@ -53,6 +59,17 @@ class DummyWalls(LayeredWalls):
         """As in the last evaluation of the rates (the half step)."""
         nw = self.walls.n_owned
         return self.wall_state[:nw, RHO], self.wall_p[:nw]
+
+
+def local_entries(ids: np.ndarray, wanted: np.ndarray) -> np.ndarray:
+    """Per entry of ``wanted`` (global ids, -1 for none), the index of the entry of
+    ``ids`` with that id, or -1 where it is not on this rank (owned or halo)."""
+    if len(ids) == 0:
+        return np.full(len(wanted), -1, dtype=np.int64)
+    order = np.argsort(ids, kind="stable")
+    at = np.minimum(np.searchsorted(ids[order], wanted), len(ids) - 1)
+    found = (wanted >= 0) & (ids[order][at] == wanted)
+    return np.where(found, order[at], -1).astype(np.int64)
 
 
 METHOD = DummyWalls

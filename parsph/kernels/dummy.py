@@ -20,38 +20,51 @@ first layer within 20 ms at every resolution); sloshing walls at dx = 2 cm
 did the same.
 
 Above the water line a wall borders air, not water: a wall particle none of
-whose fluid neighbours is at least as high as itself (less half a spacing,
-"high" measured against gravity) is dry, and takes no part in the sums (zero
-mass). Walls facing down (ceilings) are always wet. Without this, the wall
-particles above a free surface act on the water at the contact line like
-water with negative pressure and pull it up the wall. The fluid then feels the walls through the same continuity
-and momentum sums as it feels other fluid particles, with the wall's
-prescribed velocity; hydrostatic water next to a wall is then in balance.
+whose fluid neighbours is at least as high as itself less one spacing ("high"
+measured against gravity) is dry, and takes no part in the sums (zero mass).
+Walls facing down (ceilings) are always wet. Without this, the wall particles
+above a free surface act on the water at the contact line like water with
+negative pressure and pull it up the wall. One spacing, because a fluid
+particle and a wall particle whose heights differ by less than that still
+touch (each reaches half a spacing up and down): with half a spacing, the wall
+particle level with the top fluid particle at a wall was often dry, and that
+particle drifted into the wall (0.3 dx behind the line in the 1 cm free
+sloshing; with one spacing it stays 0.25 dx in front of it). Wetness is also
+carried from each wall particle to the one behind it (deeper in the wall,
+along the normal): the deeper layers see less of the water than the first, and
+judged on their own they may be dry behind a wet first layer, so that water
+which reached the first layer (between two of its particles) meets nothing
+behind it. At dx = 5 mm, with half a spacing and no carrying, a particle of
+the dam-break column's corner went through the left wall at t = 0.138 s; each
+of the two changes alone holds it.
+
+The fluid then feels the walls through the same continuity and momentum sums
+as it feels other fluid particles, with the wall's prescribed velocity;
+hydrostatic water next to a wall is then in balance.
 """
 
 import math
 
-from . import jit_parallel, prange
+from . import jit, jit_parallel, prange
 from .eos import power
 from .smoothing import kernel_value
 from .state import MASS, P_RHO2, RHO, SOUND, X, Y
 
 
 @jit_parallel
-def wall_state(n_walls, walls, wall_acc, faces_down, fluid, fluid_pressure, count, table,
-               kern, eos, flow, dummy, wall_p):
+def wall_state(n_walls, walls, wall_acc, faces_down, inner, fluid, fluid_pressure, count, table,
+               kern, eos, flow, dummy, wet, wall_p):
     """Fill the MASS, RHO, P_RHO2 and SOUND columns of the wall rows ``walls``
     (X to VY already set) and the wall pressure ``wall_p`` from the listed fluid
     neighbours (``count, table``: walls -> fluid; ``fluid`` their packed rows,
     ``fluid_pressure`` their pressures); ``wall_acc`` is each wall particle's
-    prescribed acceleration, ``faces_down`` marks ceilings. A wall particle's
-    sound speed is taken as c0; its mass is rho_w V_w (``dummy.volume``)."""
+    prescribed acceleration, ``faces_down`` marks ceilings, ``inner`` is each wall
+    particle's neighbour one layer nearer the water (-1: none), ``wet`` a buffer
+    for the wet flags. A wall particle's sound speed is taken as c0; its mass is
+    rho_w V_w (``dummy.volume``)."""
     radius2 = kern.support * kern.support
     h = kern.h
     kind = kern.kind
-    rho0 = eos.rho0
-    b = eos.b
-    inv_gamma = 1.0 / eos.gamma
     gx = flow.gx
     gy = flow.gy
     g = math.sqrt(gx * gx + gy * gy)
@@ -62,7 +75,7 @@ def wall_state(n_walls, walls, wall_acc, faces_down, fluid, fluid_pressure, coun
         xw = walls[w, X]
         yw = walls[w, Y]
         walls[w, SOUND] = eos.c0
-        wet = g == 0.0 or faces_down[w]
+        is_wet = g == 0.0 or faces_down[w]
         sum_w = 0.0
         sum_p = 0.0
         sum_rx = 0.0
@@ -82,19 +95,49 @@ def wall_state(n_walls, walls, wall_acc, faces_down, fluid, fluid_pressure, coun
             sum_ry += rho_f * dy * wgt
             # (r_f - r_w) . up >= -tolerance: this neighbour is not below the wall particle
             if -(dx * upx + dy * upy) >= -wet_tolerance:
-                wet = True
-        if not wet:
+                is_wet = True
+        wet[w] = is_wet
+        p = 0.0
+        if sum_w > 0.0:
+            p = (sum_p + (gx - wall_acc[w, 0]) * sum_rx + (gy - wall_acc[w, 1]) * sum_ry) / sum_w
+        wall_p[w] = max(p, 0.0)
+    spread_wetness(n_walls, inner, wet)
+    set_wall_density(n_walls, walls, eos, dummy, wet, wall_p)
+
+
+@jit
+def spread_wetness(n_walls, inner, wet):
+    """A wall particle is wet where the one nearer the water beside it is: wetness
+    is carried from the first layer along the normal, so that the deeper layers
+    behind a wet stretch of wall push back on water that reached the first layer
+    (they see less of the water than the first layer does, and would otherwise be
+    dry). Wetness only spreads, so the result does not depend on the order."""
+    changed = True
+    while changed:
+        changed = False
+        for w in range(n_walls):
+            j = inner[w]
+            if j >= 0 and wet[j] and not wet[w]:
+                wet[w] = True
+                changed = True
+
+
+@jit_parallel
+def set_wall_density(n_walls, walls, eos, dummy, wet, wall_p):
+    """Density from the inverse Tait law and mass rho_w V_w of the wet wall
+    particles; the dry ones take no part in the sums (zero mass and pressure)."""
+    rho0 = eos.rho0
+    b = eos.b
+    inv_gamma = 1.0 / eos.gamma
+    for w in prange(n_walls):
+        if not wet[w]:
             wall_p[w] = 0.0
             walls[w, RHO] = 0.0
             walls[w, MASS] = 0.0
             walls[w, P_RHO2] = 0.0
             continue
-        p = 0.0
-        if sum_w > 0.0:
-            p = (sum_p + (gx - wall_acc[w, 0]) * sum_rx + (gy - wall_acc[w, 1]) * sum_ry) / sum_w
-        p = max(p, 0.0)
+        p = wall_p[w]
         r = rho0 * power(1.0 + p / b, inv_gamma)
-        wall_p[w] = p
         walls[w, RHO] = r
         walls[w, MASS] = r * dummy.volume
         walls[w, P_RHO2] = p / (r * r)

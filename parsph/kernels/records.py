@@ -34,5 +34,6 @@ Grid = namedtuple("Grid", "start items ox oy inv_cell kx0 ky0 nx ny")
 LennardJones = namedtuple("LennardJones", "strength r0 p1 p2")
 
 #: Dummy walls: the volume V_w of a wall particle (m_w = rho_w V_w) and how far
-#: below a wall particle a fluid neighbour may be for the wall to count as wet.
+#: below a wall particle a fluid neighbour may be for the wall to count as wet
+#: (one wall spacing).
 DummyWall = namedtuple("DummyWall", "volume wet_tolerance")
