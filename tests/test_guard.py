@@ -368,8 +368,9 @@ def test_dummy_walls_hold_the_column_corner_at_5mm(tmp_path):
     # dry, and a corner particle that reached the first layer (between two of its
     # particles) went on through: the guard stopped this run at t = 0.138 s
     # (particle 2760, 2.5 mm behind the line). Wetness carried along the normal
-    # from the first layer holds it: the deepest approach is then 0.73 mm behind
-    # the line (0.15 dx), bounded here at 0.3 dx, well before the first layer
+    # from the first layer holds it, and so does a wet tolerance of 3/4 spacing
+    # (was 1/2): with both the deepest approach is 0.45 mm behind the line
+    # (0.09 dx), bounded here at 0.3 dx, well before the first layer
     dx = 0.005
     out = tmp_path / "run.h5"
     r = run_cli(DAM, "--output", out, "--set", "boundary.method=dummy",
@@ -389,6 +390,19 @@ def test_dummy_walls_hold_a_moving_plate(tmp_path):
                 "--set", "guard.wall_crossing=false")
     assert r.returncode == 0, r.stderr
     assert_no_fluid_beyond_the_first_layer(out)   # the plate where its motion has it
+
+
+@pytest.mark.slow
+def test_dummy_walls_wave_maker_at_5mm(tmp_path):
+    # wall particles count as wet with water less than a wet tolerance below
+    # them; with a whole spacing the plate was wet above the water and a particle
+    # of the jet up its face fell to 0.69 rho0 at t = 0.05 s (guard stop); with
+    # 3/4 of a spacing the largest deviation over the run is 0.20
+    out = tmp_path / "wm.h5"
+    r = run_cli(CASES / "wave_maker.yaml", "--output", out, "--set", "particles.dx=0.005",
+                "--set", "boundary.method=dummy")
+    assert r.returncode == 0, r.stderr
+    assert read_attrs(out, "summary")["largest_density_deviation"] < 0.25
 
 
 def assert_no_fluid_beyond_the_first_layer(out):

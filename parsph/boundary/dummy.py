@@ -27,7 +27,7 @@ class DummyWalls(LayeredWalls):
 
     def __init__(self, par, walls, skin, origin):
         super().__init__(par, walls, skin, origin)
-        self.constants = DummyWall(par.wall_spacing ** 2, 1.0 * par.wall_spacing)
+        self.constants = DummyWall(par.wall_spacing ** 2, 0.75 * par.wall_spacing)
         self.wall_p = np.zeros(0)
         self.faces_down = np.zeros(0, dtype=np.bool_)
         self.inner = np.zeros(0, dtype=np.int64)

@@ -20,23 +20,24 @@ first layer within 20 ms at every resolution); sloshing walls at dx = 2 cm
 did the same.
 
 Above the water line a wall borders air, not water: a wall particle none of
-whose fluid neighbours is at least as high as itself less one spacing ("high"
-measured against gravity) is dry, and takes no part in the sums (zero mass).
-Walls facing down (ceilings) are always wet. Without this, the wall particles
-above a free surface act on the water at the contact line like water with
-negative pressure and pull it up the wall. One spacing, because a fluid
-particle and a wall particle whose heights differ by less than that still
-touch (each reaches half a spacing up and down): with half a spacing, the wall
-particle level with the top fluid particle at a wall was often dry, and that
-particle drifted into the wall (0.3 dx behind the line in the 1 cm free
-sloshing; with one spacing it stays 0.25 dx in front of it). Wetness is also
-carried from each wall particle to the one behind it (deeper in the wall,
-along the normal): the deeper layers see less of the water than the first, and
-judged on their own they may be dry behind a wet first layer, so that water
-which reached the first layer (between two of its particles) meets nothing
-behind it. At dx = 5 mm, with half a spacing and no carrying, a particle of
-the dam-break column's corner went through the left wall at t = 0.138 s; each
-of the two changes alone holds it.
+whose fluid neighbours is at least as high as itself less three quarters of a
+spacing ("high" measured against gravity) is dry, and takes no part in the
+sums (zero mass). Walls facing down (ceilings) are always wet. Without this,
+the wall particles above a free surface act on the water at the contact line
+like water with negative pressure and pull it up the wall. The tolerance was
+half a spacing: then the wall particle level with the top fluid particle at a
+wall was often dry, and that particle drifted into the wall (0.3 dx behind the
+line in the 1 cm free sloshing; with three quarters it stays in front of it).
+A whole spacing holds the sloshing too, but wets the moving plate of the wave
+maker a spacing above the water, and at dx = 5 mm a particle of the jet up its
+face fell to 0.69 rho0 at t = 0.05 s (the guard stopped the run). Wetness is
+also carried from each wall particle to the one behind it (deeper in the wall,
+along the normal): the deeper layers see less of the water than the first,
+and judged on their own they may be dry behind a wet first layer, so that
+water which reached the first layer (between two of its particles) meets
+nothing behind it. At dx = 5 mm, with half a spacing and no carrying, a
+particle of the dam-break column's corner went through the left wall at
+t = 0.138 s; each of the two changes alone holds it.
 
 The fluid then feels the walls through the same continuity and momentum sums
 as it feels other fluid particles, with the wall's prescribed velocity;

@@ -35,5 +35,5 @@ LennardJones = namedtuple("LennardJones", "strength r0 p1 p2")
 
 #: Dummy walls: the volume V_w of a wall particle (m_w = rho_w V_w) and how far
 #: below a wall particle a fluid neighbour may be for the wall to count as wet
-#: (one wall spacing).
+#: (three quarters of a wall spacing).
 DummyWall = namedtuple("DummyWall", "volume wet_tolerance")
