@@ -25,7 +25,11 @@
 # water spills over the walls and leaves as outflow).
 # Density diffusion also makes the wall pressures readable: in the dam break
 # it cuts the particle-to-particle pressure noise tenfold (README, "Error
-# against run time"); keep it for loads.
+# against run time"); keep it for loads. For pressures on the walls also take
+# --set boundary.method=dummy, with probes that ride with the tank
+# (probes.pressure: [{name: W1, at: [0.0, 0.05], motion: tank}]): with these
+# Lennard-Jones walls wall and floor probes read 4-14% above hydrostatic in a
+# tank at rest at dx = 1 cm, with dummy walls within 1.2% (README, "Probes").
 #
 # Also not the paper's: the kick-drift-kick step (velocity Verlet, one
 # evaluation of the rates per step instead of the predictor-corrector's two).

@@ -258,12 +258,16 @@ class GuardConfig:
 class PressureProbeConfig:
     name: str = text(dataclasses.MISSING, "probe name (its dataset in /probes)")
     at: tuple = point(doc="where, [x, y] m; on a wall, the pressure a sensor there reads")
+    motion: str = text("", "name of an entry of 'motions' the probe rides with (at is then "
+                       "where it starts); empty = fixed")
 
 
 @dataclass(frozen=True)
 class ElevationProbeConfig:
     name: str = text(dataclasses.MISSING, "probe name (its dataset in /probes)")
     x: float = number(dataclasses.MISSING, "where the free-surface height is measured, m")
+    motion: str = text("", "name of an entry of 'motions' the probe rides with (x is then "
+                       "where it starts); empty = fixed")
 
 
 @dataclass(frozen=True)
@@ -542,6 +546,10 @@ def _resolve_walls(case: CaseConfig) -> CaseConfig:
                 raise CaseError(f"probes.{kind}[{k}].name = {probe.name!r}: already used "
                                 f"({seen.get(probe.name, 'probes.time')}); names must differ")
             seen[probe.name] = f"probes.{kind}[{k}]"
+            if probe.motion and probe.motion not in case.motions:
+                allowed = ", ".join(case.motions) or "none are defined"
+                raise CaseError(f"probes.{kind}[{k}].motion = {probe.motion!r}: no such entry "
+                                f"in motions ({allowed})")
     for name, m in case.motions.items():
         if m.kind == "constant" and m.ramp > m.duration:
             raise CaseError(f"motions.{name}.ramp = {m.ramp:g}: longer than motions.{name}."

@@ -19,7 +19,8 @@ so the values are the same on any number of ranks.
   only; without the gradient term it would give the pressure at the
   neighbours' centroid, about h above the wall (2.5% low on the floor of the
   still-water tank), with it the pressure a sensor flush with the wall reads.
-  Probes stay where they are put (they do not move with a moving wall).
+  A probe with a ``motion`` rides with it (a sensor on a moving wall): it is
+  at ``at`` plus the motion's displacement at the sample's time.
 - Free-surface height at x: the highest y at which the fluid's kernel-weighted
   volume fraction sum_j W((x, y) - x_j) V_j is at least 1/2 (half the
   interior value), found on a 1/20 dx ladder and refined by bisection; NaN
@@ -41,10 +42,14 @@ from .kernels.smoothing import kernel_values
 class Probes:
     """The probes of a case (``cfg``: :class:`parsph.config.ProbesConfig`)."""
 
-    def __init__(self, cfg, par, comm):
+    def __init__(self, cfg, par, comm, motions=None):
+        """``motions``: the case's motion objects by name (those probes ride with)."""
         self.interval = cfg.interval
         self.points = [(p.name, np.array(p.at, dtype=float)) for p in cfg.pressure]
         self.columns = [(p.name, float(p.x)) for p in cfg.elevation]
+        motions = motions or {}
+        self.rides = [motions.get(p.motion) for p in list(cfg.pressure) + list(cfg.elevation)]
+        self.motion_names = [p.motion for p in list(cfg.pressure) + list(cfg.elevation)]
         self.par = par
         self.eos = par.tait()
         self.comm = comm
@@ -68,15 +73,24 @@ class Probes:
             return True
         return t >= self.next_sample * self.interval * (1.0 - 1e-12)
 
+    def where(self, t: float):
+        """(pressure probes' points, elevation probes' x) at time t."""
+        shift = [np.zeros(2) if m is None else m.displacement(t) for m in self.rides]
+        points = [at + shift[k] for k, (_, at) in enumerate(self.points)]
+        k0 = len(self.points)
+        columns = [x + shift[k0 + k][0] for k, (_, x) in enumerate(self.columns)]
+        return points, columns
+
     def sample(self, fluid, t: float) -> None:
         """Take one sample of every probe (collective: every rank calls it)."""
         n = fluid.n_owned
         pos, rho, mass, ids = fluid.pos[:n], fluid.rho[:n], fluid.mass[:n], fluid.ids[:n]
+        points, columns = self.where(t)
         mine = []
-        for k, (_, at) in enumerate(self.points):
+        for at in points:
             near = np.flatnonzero(np.hypot(pos[:, 0] - at[0], pos[:, 1] - at[1]) < self.reach)
             mine.append(near)
-        for k, (_, x) in enumerate(self.columns):
+        for x in columns:
             mine.append(np.flatnonzero(np.abs(pos[:, 0] - x) < self.reach))
         sent = []
         for near in mine:
@@ -95,9 +109,9 @@ class Probes:
                 p = np.concatenate([q[3] for q in parts])[order]
                 density = np.concatenate([q[4] for q in parts])[order]
                 if k < len(self.points):
-                    value = self._pressure(self.points[k][1], xy, vol, p, density)
+                    value = self._pressure(points[k], xy, vol, p, density)
                 else:
-                    value = self._surface(self.columns[k - len(self.points)][1], xy, vol)
+                    value = self._surface(columns[k - len(self.points)], xy, vol)
                 self.values[name].append(value)
         if self.interval > 0.0:
             self.next_sample = next_on_grid(t, self.interval)
@@ -153,6 +167,9 @@ class Probes:
         out = {name: {"kind": "pressure", "at": at, "unit": "Pa"} for name, at in self.points}
         out.update({name: {"kind": "elevation", "x": x, "unit": "m"}
                     for name, x in self.columns})
+        for name, motion in zip(self.names(), self.motion_names):
+            if motion:   # where it starts, riding with this motion
+                out[name]["motion"] = motion
         return out
 
     def resume(self, tables: dict, t: float) -> None:

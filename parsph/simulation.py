@@ -140,7 +140,8 @@ class Simulation:
             self._check_walls_match(restart)
         self.guard = Guard(case.guard, par, limit, self.lines, scene.method.crossing_depth(par),
                            scene.method.crossing_text(par))
-        self.probes = Probes(case.probes, par, self.comm)
+        self.probes = Probes(case.probes, par, self.comm,
+                             dict(zip(case.motions, self.lines.motions)))
         self.walls_move = self.lines.any_moving
         # fixed walls whose written fields never change go once into /fixed
         self.fixed_walls_once = not scene.method.wall_fields_vary

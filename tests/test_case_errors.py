@@ -98,6 +98,9 @@ def test_wall_end_or_angle(tmp_path, tmp_case):
                   "walls[0].motion", "plate", "no such entry")
     check_refusal(tmp_path, tmp_case(SMALL_TANK), ["motions.plate.kind=spin"],
                   "motions.plate.kind", "spin", "'constant', 'sine'")
+    check_refusal(tmp_path, tmp_case(SMALL_TANK),
+                  ["probes={pressure: [{name: P, at: [0.1, 0.0], motion: tank}]}"],
+                  "probes.pressure[0].motion", "tank", "no such entry")
 
 
 def test_missing_required_key(tmp_path, tmp_case):

@@ -7,6 +7,7 @@ import os
 import shutil
 import sys
 
+import h5py
 import numpy as np
 import pytest
 
@@ -121,3 +122,36 @@ def test_plot_probes_script(tmp_path):
     r = subprocess.run([sys.executable, ROOT / "scripts" / "plot_probes.py", plain],
                        capture_output=True, text=True)
     assert r.returncode == 2 and "no probes" in r.stderr
+
+
+def test_probes_ride_with_a_moving_wall(tmp_path):
+    # the sloshing tank (dummy walls, the option for loads) pushed 2 cm to the
+    # right (0.1 m/s for 0.2 s), then at rest: probes given the tank's motion
+    # are where the tank has them. Over t = 1-3 s (a bit over one period of the
+    # first mode, which is antisymmetric and leaves the mean depth at each wall
+    # alone) the riding floor probe at the centre and the riding probe on the
+    # left wall 5 cm up read the hydrostatic pressure of the 0.15 m deep water,
+    # within 3% (measured: +1.2%, +0.7%); the same wall probe left where the
+    # wall started reads the water at first and none once the wall moved away
+    out = run(tmp_path, "tank", "sloshing", "particles.dx=0.01", "time.end=3",
+              "output.interval=0.5", "motions.tank.kind=constant",
+              "motions.tank.velocity=[0.1,0]", "motions.tank.duration=0.2",
+              "boundary.method=dummy",
+              "probes={interval: 0.01, pressure: ["
+              "{name: floor, at: [0.5, 0.0], motion: tank}, "
+              "{name: wall, at: [0.0, 0.05], motion: tank}, "
+              "{name: left_behind, at: [0.0, 0.05]}]}")
+    t = read_probes(out)
+    par = read_attrs(out, "parameters")
+    later = (t["time"] >= 1.0) & (t["time"] <= 3.0)
+    rho_g = par["rho0"] * par["gravity"]
+    for name, y in (("floor", 0.0), ("wall", 0.05)):
+        assert np.isfinite(t[name][later]).all()
+        mean = t[name][later].mean()
+        print(f"{name}: mean {mean:.1f} Pa, hydrostatic {rho_g * (0.15 - y):.1f} Pa")
+        assert mean == pytest.approx(rho_g * (0.15 - y), rel=0.03), (name, mean)
+    assert t["left_behind"][0] == pytest.approx(t["wall"][0])
+    assert np.isnan(t["left_behind"][later]).all()
+    with h5py.File(out, "r") as f:
+        assert f["probes/wall"].attrs["motion"] == "tank"
+        assert "motion" not in f["probes/left_behind"].attrs
