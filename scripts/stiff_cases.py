@@ -79,6 +79,25 @@ CATALOGUE = [
               ("motions.plate.velocity=[2.5,0]", "time.end=0.5",
                "physics.sound_speed_factor=40", "boundary.strength=6.25"),
               quick=("particles.dx=0.01", "time.end=0.3"), fixed_walls=False),
+    StiffCase("plate_2.5_dummy_c40", "the 2.5 m/s plate with dummy walls and c0 four times "
+              "higher (the impulsive start compresses the water by U / c0: 25% at the paper's "
+              "c0)", "wave_maker",
+              ("motions.plate.velocity=[2.5,0]", "time.end=0.3", "boundary.method=dummy",
+               "physics.sound_speed_factor=40"),
+              quick=("particles.dx=0.01",), fixed_walls=False),
+    StiffCase("plate_2.5_dummy_c20_D", "the 2.5 m/s plate with dummy walls, c0 twice as high "
+              "and density diffusion 0.1", "wave_maker",
+              ("motions.plate.velocity=[2.5,0]", "time.end=0.3", "boundary.method=dummy",
+               "physics.sound_speed_factor=20", "physics.density_diffusion=0.1"),
+              quick=("particles.dx=0.01",), fixed_walls=False),
+    StiffCase("wendland_lj", "wave maker with the Wendland kernel (h = 2 dx) at dx = 2.5 mm, "
+              "Lennard-Jones walls", "wave_maker",
+              ("particles.kernel=wendland_c2", "particles.h_factor=2.0"),
+              quick=("particles.dx=0.01", "time.end=0.3"), fixed_walls=False),
+    StiffCase("wendland_dynamic", "the same with dynamic walls", "wave_maker",
+              ("particles.kernel=wendland_c2", "particles.h_factor=2.0",
+               "boundary.method=dynamic"),
+              quick=("particles.dx=0.01", "time.end=0.3"), fixed_walls=False),
     StiffCase("slosh_10s", "sloshing tank at 2 Hz for 10 s (dx = 1 cm), the paper's c0 and "
               "no density diffusion", "sloshing",
               ("particles.dx=0.01", "time.end=10", "output.interval=0.05",
@@ -110,6 +129,9 @@ class Outcome:
     dt_max: float = math.nan
     deviation: float = math.nan
     approach: float = math.nan
+    #: how far behind a wall line fluid may be (the method's first layer of wall
+    #: particles for dummy and dynamic walls, the line for Lennard-Jones walls)
+    crossing_depth: float = 0.0
     speed: float = math.nan
     energy: tuple = (math.nan, math.nan)
     fixed_ratio: float = math.nan
@@ -160,6 +182,7 @@ def run_case(case: StiffCase, quick: bool, workdir: Path, band: float = 0.3,
         o.dt_min, o.dt_max = float(s["dt_min"]), float(s["dt_max"])
         o.deviation, o.speed = float(s["largest_density_deviation"]), float(s["largest_speed"])
         o.approach = float(s["closest_wall_approach"])
+        o.crossing_depth = float(read_attrs(out, "walls").get("crossing_depth", 0.0))
         o.energy = (float(s["energy_initial"]), float(s["energy_final"]))
         o.fixed_ratio = float(s["fixed_dt_ratio"])
         finite = all(np.isfinite(read_snapshot(out, n)[k]).all()
@@ -179,7 +202,7 @@ def check_list(o: Outcome, finite: bool, band: float) -> list:
     """The stability checks of a run (or of its part up to the guard's stop)."""
     e0, e1 = o.energy
     out = ["output finite" if finite else "NaN IN OUTPUT"]
-    out.append("no penetration" if o.approach >= 0 or math.isnan(o.approach)
+    out.append("no penetration" if o.approach >= -o.crossing_depth or math.isnan(o.approach)
                else "PENETRATION")
     out.append("density in band" if o.deviation <= band else "density outside band")
     if o.case.fixed_walls:

@@ -37,6 +37,10 @@ EXPECTED = {
     "plate_2.5": ("stopped", "guard.max_speed", None),
     "plate_2.5_c40": ("stopped", "guard.wall_crossing", None),
     "plate_2.5_c40_D": ("ran", None, 0.14),
+    "plate_2.5_dummy_c40": ("ran", None, 0.187),
+    "plate_2.5_dummy_c20_D": ("ran", None, 0.232),
+    "wendland_lj": ("ran", None, 0.188),
+    "wendland_dynamic": ("ran", None, 0.174),
     "slosh_10s": ("ran", None, 0.168),
     "hump_2h": ("ran", None, 0.0189),
     "dx_1.25mm": ("ran", None, 0.0249),
@@ -61,7 +65,7 @@ def test_runs_that_finish_pass_their_checks(outcomes):
         if o.status != "ran":
             continue
         assert "output finite" in o.checks and "no penetration" in o.checks, name
-        assert o.deviation <= 0.3 and o.approach > 0.0, name
+        assert o.deviation <= 0.3 and o.approach > -o.crossing_depth, name
         if o.case.fixed_walls:
             assert "energy bounded" in o.checks, name
 

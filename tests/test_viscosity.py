@@ -5,12 +5,10 @@ import math
 import numpy as np
 import pytest
 
+from lattice import lattice, lattice_rates
 from parsph.kernels import records
-from parsph.kernels.pairs import FLUID_PAIRS, WALL_PAIRS, pair_rates
-from parsph.kernels.smoothing import CUBIC_SPLINE, SUPPORT, WENDLAND_C2, normalisation_2d
-from parsph.kernels.state import WIDTH, pack_fluid
-from parsph.neighbour_lists import VerletList
-from parsph.particles import ParticleSet
+from parsph.kernels.pairs import FLUID_PAIRS, WALL_PAIRS
+from parsph.kernels.smoothing import CUBIC_SPLINE, SUPPORT, WENDLAND_C2
 
 NU = 1.0e-3     # m^2/s
 RHO0 = 1000.0
@@ -21,26 +19,15 @@ def shear_rates(kernel, h_factor, nu, wall_nu=0.0, mode=FLUID_PAIRS, dx=0.005, k
     artificial viscosity) with u_x = sin(k y), u_y = 0; returns (y, a_x) of the
     particles further than 2h from the lattice's edges."""
     n = 60
-    xs = dx * (np.arange(n) + 0.5)
-    X, Y = np.meshgrid(xs, xs, indexing="ij")
-    pos = np.column_stack([X.ravel(), Y.ravel()])
+    pos = lattice(n, dx)
     vel = np.column_stack([np.sin(k * pos[:, 1]), np.zeros(len(pos))])
     m = len(pos)
-    fluid = ParticleSet(pos, vel, np.full(m, RHO0), np.full(m, RHO0 * dx * dx),
-                        np.arange(m), np.zeros(m, dtype=np.int8))
     h = h_factor * dx
-    near = VerletList(SUPPORT * h, 0.0, True, (0.0, 0.0), SUPPORT * h)
-    near.build(fluid, fluid)
-    kern = records.Smoothing(kernel, h, 1.0 / h, normalisation_2d(h, kernel) / (h * h),
-                             SUPPORT * h, 0.01 * h * h)
     eos = records.Tait(RHO0, 20.0, 7.0, RHO0 * 400.0 / 7.0)
     visc = records.Viscosity(0.0, 0.0, False, nu, wall_nu)
     flow = records.Flow(0.0, 0.0, 0.0, RHO0 / 400.0)
-    state, pressure = np.empty((m, WIDTH)), np.empty(m)
-    pack_fluid(m, fluid.pos, fluid.vel, fluid.mass, fluid.rho, eos, state, pressure)
-    drho, acc, mu = np.zeros(m), np.zeros((m, 2)), np.zeros(m)
-    pair_rates(m, state, state, near.count, near.table, kern, visc, flow, mode, False,
-               drho, acc, mu)
+    _, acc = lattice_rates(pos, vel, np.full(m, RHO0), np.full(m, RHO0 * dx * dx), kernel, h,
+                           eos, visc, flow, mode)
     edge = SUPPORT * h
     inner = ((pos > edge) & (pos < n * dx - edge)).all(axis=1)
     return pos[inner, 1], acc[inner, 0], k

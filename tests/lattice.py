@@ -1,0 +1,34 @@
+"""A square lattice of fluid particles and the rates the pair loop gives on it
+(for checks of single terms against the formulas they stand for)."""
+
+import numpy as np
+
+from parsph.kernels import records
+from parsph.kernels.pairs import FLUID_PAIRS, pair_rates
+from parsph.kernels.smoothing import SUPPORT, normalisation_2d
+from parsph.kernels.state import WIDTH, pack_fluid
+from parsph.neighbour_lists import VerletList
+from parsph.particles import ParticleSet
+
+
+def lattice(n: int, dx: float) -> np.ndarray:
+    """Positions (n^2, 2) of an n x n square lattice of spacing dx from the origin."""
+    xs = dx * (np.arange(n) + 0.5)
+    X, Y = np.meshgrid(xs, xs, indexing="ij")
+    return np.column_stack([X.ravel(), Y.ravel()])
+
+
+def lattice_rates(pos, vel, rho, mass, kernel, h, eos, visc, flow, mode=FLUID_PAIRS):
+    """(d rho/dt, dv/dt) of every particle, from the fluid pair sums alone (no walls)."""
+    m = len(pos)
+    fluid = ParticleSet(pos, vel, rho, mass, np.arange(m), np.zeros(m, dtype=np.int8))
+    near = VerletList(SUPPORT * h, 0.0, True, (0.0, 0.0), SUPPORT * h)
+    near.build(fluid, fluid)
+    kern = records.Smoothing(kernel, h, 1.0 / h, normalisation_2d(h, kernel) / (h * h),
+                             SUPPORT * h, 0.01 * h * h)
+    state, pressure = np.empty((m, WIDTH)), np.empty(m)
+    pack_fluid(m, fluid.pos, fluid.vel, fluid.mass, fluid.rho, eos, state, pressure)
+    drho, acc, mu = np.zeros(m), np.zeros((m, 2)), np.zeros(m)
+    pair_rates(m, state, state, near.count, near.table, kern, visc, flow, mode, False,
+               drho, acc, mu)
+    return drho, acc
