@@ -136,7 +136,7 @@ def scalar_numerics(rows, value, reference, name, resolution=None):
     its converged estimate (Richardson), each run's error against it
     (``NAME_numerics``), the observed order (``NAME_order``), and the outside
     reference's error of the estimate (``NAME_model``: the model's error, the
-    numerics taken out). Nothing is set where the values do not converge
+    numerics taken out; not set when ``reference`` is None). Nothing is set where the values do not converge
     monotonically, or where the two finest differ by no more than the
     measurement resolves (``resolution(dx)``, in the value's units)."""
     for variant in dict.fromkeys(r["variant"] for r in rows):
@@ -157,7 +157,8 @@ def scalar_numerics(rows, value, reference, name, resolution=None):
             r[f"{name}_order"] = p
             if converged is not None:
                 r[f"{name}_numerics"] = abs(r[value] / converged[0] - 1.0)
-                r[f"{name}_model"] = abs(converged[0] / reference - 1.0)
+                if reference is not None:
+                    r[f"{name}_model"] = abs(converged[0] / reference - 1.0)
 
 
 def wave_maker_finish(rows):
@@ -269,7 +270,9 @@ def gravity_wave_errors(path, t=0.55):
 
 
 def gravity_wave_finish(rows):
-    """Crest speed error against the finest successful run of the same variant."""
+    """Crest speed error against the finest successful run of the same variant,
+    and against the variant's converged speed (Richardson, three finest): there
+    is no outside reference for the crest speed of this nonlinear wave."""
     for variant in {r["variant"] for r in rows}:
         ok = [r for r in rows if r["variant"] == variant and r["outcome"] == "ok"]
         if not ok:
@@ -277,6 +280,23 @@ def gravity_wave_finish(rows):
         finest = min(ok, key=lambda r: r["dx"])
         for r in ok:
             r["speed_error"] = abs(r["crest_speed"] / finest["crest_speed"] - 1.0)
+    scalar_numerics(rows, "crest_speed", None, "speed")
+
+
+def still_water_finish(rows):
+    """The observed order of the pressure error (three finest halving dx). The
+    model's converged answer is the outside reference itself (hydrostatic
+    pressure, to the Tait law's 1e-4), so the error against it is the
+    numerics' error."""
+    for variant in dict.fromkeys(r["variant"] for r in rows):
+        for r in rows:
+            if r["variant"] == variant:
+                r.pop("pressure_order", None)
+        ok = halving_ladder(rows, variant, ["pressure_l2"])
+        if ok and ok[-1]["pressure_l2"] > 0.0 and ok[-2]["pressure_l2"] > 0.0:
+            p = math.log(ok[-2]["pressure_l2"] / ok[-1]["pressure_l2"]) / math.log(2.0)
+            for r in ok:
+                r["pressure_order"] = p
 
 
 @dataclass
@@ -315,8 +335,10 @@ SCENES = {
     "still_water": Scene(
         [],
         {"pressure_l2": "pressure L2 error against rho0 g (H - y), after 0.5 s"},
-        ["bottom_error", "max_disp_dx"], still_water_errors,
-        title="Still water: hydrostatic pressure"),
+        ["bottom_error", "max_disp_dx", "pressure_order"], still_water_errors,
+        finish=still_water_finish,
+        title="Still water: hydrostatic pressure (the model's own answer: the "
+              "numerics' error)"),
     "wave_maker": Scene(
         ["time.end=0.32"],
         {"h1_error": "|h1 / h1_piston - 1|", "W_error": "|W / W_piston - 1|",
@@ -336,8 +358,9 @@ SCENES = {
     "gravity_wave": Scene(
         ["time.end=0.55"],
         {"height_asymmetry": "|left - right crest height| (m), t = 0.55 s",
-         "speed_error": "|crest speed / finest run's - 1| (self-convergence)"},
-        ["crest_speed"], gravity_wave_errors, finish=gravity_wave_finish,
+         "speed_error": "|crest speed / finest run's - 1| (self-convergence)",
+         "speed_numerics": "|crest speed / converged - 1| (Richardson, three finest)"},
+        ["crest_speed", "speed_order"], gravity_wave_errors, finish=gravity_wave_finish,
         title="Gravity wave: symmetry; crest speed against the finest run "
               "(self-convergence)"),
 }

@@ -115,3 +115,20 @@ def test_last_message_says_why_a_run_stopped():
     assert last_message(crash, 139) == "[vm:1] Signal: Segmentation fault (11)"
     assert last_message("----\nprimary job terminated\n-----\n", 1) == "primary job terminated"
     assert last_message("", 1) == "exit status 1"
+
+
+def test_orders_and_converged_values_of_synthetic_ladders():
+    from study import gravity_wave_finish, still_water_finish
+    # an error falling like dx^2 against an exact answer: order 2
+    still = [{"variant": "paper", "dx": dx, "outcome": "ok", "pressure_l2": 3.0 * dx ** 2}
+             for dx in (0.04, 0.02, 0.01)]
+    still_water_finish(still)
+    assert all(r["pressure_order"] == pytest.approx(2.0) for r in still)
+    # a crest speed converging like 1.2 + 5 dx^1.5: Richardson finds 1.2 and order 1.5
+    wave = [{"variant": "paper", "dx": dx, "outcome": "ok", "crest_speed": 1.2 + 5.0 * dx ** 1.5}
+            for dx in (0.02, 0.01, 0.005)]
+    gravity_wave_finish(wave)
+    finest = wave[-1]
+    assert finest["speed_order"] == pytest.approx(1.5)
+    assert finest["speed_numerics"] == pytest.approx(finest["crest_speed"] / 1.2 - 1.0)
+    assert "speed_model" not in finest and finest["speed_error"] == 0.0
