@@ -280,7 +280,9 @@ def gravity_wave_finish(rows):
         finest = min(ok, key=lambda r: r["dx"])
         for r in ok:
             r["speed_error"] = abs(r["crest_speed"] / finest["crest_speed"] - 1.0)
-    scalar_numerics(rows, "crest_speed", None, "speed")
+    # crests are found in bins of dx at 0.55 s and at the first snapshot after
+    # 0.2 s: the speed resolves dx / 0.35 s
+    scalar_numerics(rows, "crest_speed", None, "speed", resolution=lambda dx: dx / 0.35)
 
 
 def still_water_finish(rows):

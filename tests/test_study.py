@@ -125,10 +125,15 @@ def test_orders_and_converged_values_of_synthetic_ladders():
     still_water_finish(still)
     assert all(r["pressure_order"] == pytest.approx(2.0) for r in still)
     # a crest speed converging like 1.2 + 5 dx^1.5: Richardson finds 1.2 and order 1.5
-    wave = [{"variant": "paper", "dx": dx, "outcome": "ok", "crest_speed": 1.2 + 5.0 * dx ** 1.5}
+    wave = [{"variant": "paper", "dx": dx, "outcome": "ok", "crest_speed": 1.2 + 50.0 * dx ** 1.5}
             for dx in (0.02, 0.01, 0.005)]
     gravity_wave_finish(wave)
     finest = wave[-1]
     assert finest["speed_order"] == pytest.approx(1.5)
     assert finest["speed_numerics"] == pytest.approx(finest["crest_speed"] / 1.2 - 1.0)
     assert "speed_model" not in finest and finest["speed_error"] == 0.0
+    # two finest speeds within the measure's resolution (dx / 0.35 s): no estimate
+    for r, v in zip(wave, (1.2, 1.14286, 1.14286)):
+        r["crest_speed"] = v
+    gravity_wave_finish(wave)
+    assert "speed_order" not in wave[-1] and "speed_numerics" not in wave[-1]
