@@ -25,11 +25,15 @@
 # water spills over the walls and leaves as outflow).
 # Density diffusion also makes the wall pressures readable: in the dam break
 # it cuts the particle-to-particle pressure noise tenfold (README, "Error
-# against run time"); keep it for loads. For pressures on the walls also take
-# --set boundary.method=dummy, with probes that ride with the tank
-# (probes.pressure: [{name: W1, at: [0.0, 0.05], motion: tank}]): with these
-# Lennard-Jones walls wall and floor probes read 4-14% above hydrostatic in a
-# tank at rest at dx = 1 cm, with dummy walls within 1.2% (README, "Probes").
+# against run time"); keep it for loads. Put pressure probes on the walls with
+# the tank's motion so that they ride with it (probes.pressure: [{name: W1,
+# at: [0.0, 0.05], motion: tank}]). These Lennard-Jones walls read 4-14% above
+# hydrostatic in a tank at rest at dx = 1 cm (dummy walls: within 1.2%; README,
+# "Probes"); dummy walls hold this 2 Hz forcing at dx = 5 mm (to 5 s, largest
+# density deviation 0.212) but not at 1 cm: a particle of the jet up the right
+# wall went through it at t = 2.03 s (0.44 m up), and with the
+# predictor-corrector one went under the floor at 1.54 s. The wall probes'
+# noise is alike (scripts/results/probe_noise_sloshing.txt).
 #
 # Also not the paper's: the kick-drift-kick step (velocity Verlet, one
 # evaluation of the rates per step instead of the predictor-corrector's two).
