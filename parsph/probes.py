@@ -20,7 +20,9 @@ so the values are the same on any number of ranks.
   neighbours' centroid, about h above the wall (2.5% low on the floor of the
   still-water tank), with it the pressure a sensor flush with the wall reads.
   A probe with a ``motion`` rides with it (a sensor on a moving wall): it is
-  at ``at`` plus the motion's displacement at the sample's time.
+  at ``at`` plus the motion's displacement at the sample's time, and the
+  pressure is carried to it with the gradient rho_j (g - a) of the wall's
+  frame, a the motion's acceleration then (as for dummy wall particles).
 - Free-surface height at x: the highest y at which the fluid's kernel-weighted
   volume fraction sum_j W((x, y) - x_j) V_j is at least 1/2 (half the
   interior value), found on a 1/20 dx ladder and refined by bisection; NaN
@@ -73,6 +75,11 @@ class Probes:
             return True
         return t >= self.next_sample * self.interval * (1.0 - 1e-12)
 
+    def accelerations(self, t: float) -> list:
+        """Per pressure probe, the acceleration (2,) of the frame it rides in at t."""
+        return [np.zeros(2) if m is None else np.asarray(m.acceleration(t), dtype=float)
+                for m in self.rides[:len(self.points)]]
+
     def where(self, t: float):
         """(pressure probes' points, elevation probes' x) at time t."""
         shift = [np.zeros(2) if m is None else m.displacement(t) for m in self.rides]
@@ -86,6 +93,7 @@ class Probes:
         n = fluid.n_owned
         pos, rho, mass, ids = fluid.pos[:n], fluid.rho[:n], fluid.mass[:n], fluid.ids[:n]
         points, columns = self.where(t)
+        frames = self.accelerations(t)
         mine = []
         for at in points:
             near = np.flatnonzero(np.hypot(pos[:, 0] - at[0], pos[:, 1] - at[1]) < self.reach)
@@ -109,7 +117,7 @@ class Probes:
                 p = np.concatenate([q[3] for q in parts])[order]
                 density = np.concatenate([q[4] for q in parts])[order]
                 if k < len(self.points):
-                    value = self._pressure(points[k], xy, vol, p, density)
+                    value = self._pressure(points[k], xy, vol, p, density, frames[k])
                 else:
                     value = self._surface(columns[k - len(self.points)], xy, vol)
                 self.values[name].append(value)
@@ -122,13 +130,15 @@ class Probes:
         kernel_values(r, self.par.h, self.par.kernel, w)
         return w
 
-    def _pressure(self, at, xy, vol, p, density) -> float:
+    def _pressure(self, at, xy, vol, p, density, frame_acc) -> float:
         wv = self._weights(at, xy) * vol
         total = math.fsum(wv)
         if total < 0.1:
             return math.nan
-        # gravity along -y: P_j + rho_j g . (x - x_j) = P_j - rho_j g (y - y_j)
-        carried = p - density * self.par.gravity * (at[1] - xy[:, 1])
+        # P_j + rho_j (g - a) . (x - x_j), gravity along -y, a the probe frame's
+        # acceleration (0 for a fixed probe)
+        gx, gy = -frame_acc[0], -self.par.gravity - frame_acc[1]
+        carried = p + density * (gx * (at[0] - xy[:, 0]) + gy * (at[1] - xy[:, 1]))
         return math.fsum(wv * carried) / total
 
     def _fullness(self, x, y, xy, vol) -> float:

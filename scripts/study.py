@@ -286,7 +286,8 @@ def gravity_wave_finish(rows):
 
 
 def still_water_finish(rows):
-    """The observed order of the pressure error (three finest halving dx). The
+    """The observed order of the pressure error, from the two finest runs of a
+    ladder of at least three halving dx (set on the ladder's rows). The
     model's converged answer is the outside reference itself (hydrostatic
     pressure, to the Tait law's 1e-4), so the error against it is the
     numerics' error."""

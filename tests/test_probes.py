@@ -155,3 +155,33 @@ def test_probes_ride_with_a_moving_wall(tmp_path):
     with h5py.File(out, "r") as f:
         assert f["probes/wall"].attrs["motion"] == "tank"
         assert "motion" not in f["probes/left_behind"].attrs
+
+
+def test_a_riding_probe_carries_the_pressure_with_the_walls_acceleration():
+    # in a frame accelerating at a the hydrostatic pressure gradient is
+    # rho (g - a): neighbours on one side of a probe (as at a wall) whose
+    # pressures follow that field give the field's value at the probe exactly,
+    # once carried with g - a; carried with g alone (the fixed probe's rule)
+    # a horizontal acceleration of 12.6 m/s^2 (the 2 Hz tank's) misses by
+    # rho a times the neighbours' mean distance
+    from mpi4py import MPI
+    from parsph.config import load_case
+    from parsph.probes import Probes
+    from parsph.scene import build_scene
+    case = load_case(CASES / "sloshing.yaml", ["particles.dx=0.01",
+                     "probes={pressure: [{name: w, at: [0.0, 0.05], motion: tank}]}"])
+    par = build_scene(case).par
+    probes = Probes(case.probes, par, MPI.COMM_SELF)
+    rng = np.random.default_rng(1)
+    xy = np.column_stack([rng.uniform(0.005, 0.02, 40), rng.uniform(0.03, 0.07, 40)])
+    rho = np.full(40, 1000.0)
+    vol = np.full(40, 1e-4)
+    at, a = np.array([0.0, 0.05]), np.array([12.6, 0.0])
+
+    def field(p):   # p0 + rho (g - a) . r, g = (0, -9.81)
+        return 1000.0 + 1000.0 * (-a[0] * p[..., 0] - (par.gravity + a[1]) * p[..., 1])
+    exact = float(field(at))
+    riding = probes._pressure(at, xy, vol, field(xy), rho, a)
+    fixed = probes._pressure(at, xy, vol, field(xy), rho, np.zeros(2))
+    assert riding == pytest.approx(exact, rel=1e-12)
+    assert abs(fixed - exact) > 0.5 * 1000.0 * a[0] * 0.005   # neighbours >= 5 mm away

@@ -112,7 +112,11 @@ def spread_wetness(n_walls, inner, wet):
     is carried from the first layer along the normal, so that the deeper layers
     behind a wet stretch of wall push back on water that reached the first layer
     (they see less of the water than the first layer does, and would otherwise be
-    dry). Wetness only spreads, so the result does not depend on the order."""
+    dry). Wetness only spreads, so the result does not depend on the order.
+    On N ranks a wall particle's chain toward the water lies nearer the fluid it
+    acts on than the particle itself, so it is in the wall halo wherever it
+    matters, and serial = N ranks holds; the exception would be water behind a
+    wall's deeper layers within 2h (a thin wall with water on both sides)."""
     changed = True
     while changed:
         changed = False
