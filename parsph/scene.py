@@ -356,19 +356,27 @@ def layer_points(lines: WallLines, k: int, spacing: float, layers: int):
     return points, np.tile(normal, (len(points), 1))
 
 
+def _cell_key(p, cell: float):
+    """The key of the square cell of side ``cell`` that holds point ``p``."""
+    return int(np.floor(p[0] / cell)), int(np.floor(p[1] / cell))
+
+
+def _near_cells(cells: dict, key):
+    """The items of ``cells`` (cell key -> items) in the 3 x 3 cells around ``key``."""
+    for dx in (-1, 0, 1):
+        for dy in (-1, 0, 1):
+            yield from cells.get((key[0] + dx, key[1] + dy), ())
+
+
 def _drop_close(points, tol):
     """Indices of the points kept when any point closer than ``tol`` to an earlier
     kept one is dropped."""
     kept = []
     cells = {}
     for k, p in enumerate(points):
-        key = (int(np.floor(p[0] / tol)), int(np.floor(p[1] / tol)))
-        near = False
-        for dx in (-1, 0, 1):
-            for dy in (-1, 0, 1):
-                for q in cells.get((key[0] + dx, key[1] + dy), ()):
-                    if (p[0] - q[0]) ** 2 + (p[1] - q[1]) ** 2 < tol * tol:
-                        near = True
+        key = _cell_key(p, tol)
+        near = any((p[0] - q[0]) ** 2 + (p[1] - q[1]) ** 2 < tol * tol
+                   for q in _near_cells(cells, key))
         if not near:
             kept.append(k)
             cells.setdefault(key, []).append(p)
@@ -380,22 +388,17 @@ def inner_neighbours(pos, normal, motion, ids, spacing: float) -> np.ndarray:
     its normal, toward the water, in the same motion (its neighbour in the layer
     before it; the nearest within 0.4 spacing of that point, where corners merged
     two walls' layers), or -1: the first layer has none."""
-    cell = spacing
     cells = {}
     for k, p in enumerate(pos):
-        cells.setdefault((int(np.floor(p[0] / cell)), int(np.floor(p[1] / cell))), []).append(k)
+        cells.setdefault(_cell_key(p, spacing), []).append(k)
     inner = np.full(len(pos), -1, dtype=np.int64)
-    tol2 = (0.4 * spacing) ** 2
     for k in range(len(pos)):
-        target = pos[k] + spacing * normal[k]
-        kx, ky = int(np.floor(target[0] / cell)), int(np.floor(target[1] / cell))
-        best = tol2
-        for cx in (kx - 1, kx, kx + 1):
-            for cy in (ky - 1, ky, ky + 1):
-                for j in cells.get((cx, cy), ()):
-                    d2 = float(np.sum((pos[j] - target) ** 2))
-                    if d2 < best and motion[j] == motion[k] and j != k:
-                        best, inner[k] = d2, ids[j]
+        tx, ty = pos[k] + spacing * normal[k]
+        best = (0.4 * spacing) ** 2
+        for j in _near_cells(cells, _cell_key((tx, ty), spacing)):
+            d2 = (pos[j, 0] - tx) ** 2 + (pos[j, 1] - ty) ** 2
+            if d2 < best and motion[j] == motion[k] and j != k:
+                best, inner[k] = d2, ids[j]
     return inner
 
 

@@ -32,6 +32,8 @@ class DummyWalls(LayeredWalls):
         self.faces_down = np.zeros(0, dtype=np.bool_)
         self.inner = np.zeros(0, dtype=np.int64)
         self.wet = np.zeros(0, dtype=np.bool_)
+        #: ``walls.layout`` that ``faces_down`` and ``inner`` were made for
+        self.walls_layout = None
 
     def resize(self, n_walls: int) -> None:
         super().resize(n_walls)
@@ -39,9 +41,11 @@ class DummyWalls(LayeredWalls):
             self.wall_p = np.zeros(n_walls)
         if len(self.wet) != n_walls:
             self.wet = np.zeros(n_walls, dtype=np.bool_)
-        # normals point into the water; a wall facing down is a ceiling
-        self.faces_down = self.walls.normal[:, 1] < -0.5
-        self.inner = local_entries(self.walls.ids, self.walls.inner)
+        if self.walls.layout != self.walls_layout:   # fixed walls: only when slabs move
+            # normals point into the water; a wall facing down is a ceiling
+            self.faces_down = self.walls.normal[:, 1] < -0.5
+            self.inner = local_entries(self.walls.ids, self.walls.inner)
+            self.walls_layout = self.walls.layout
 
     def add_rates(self, fluid, ev) -> None:
         walls, rows = self.walls, self.wall_state
