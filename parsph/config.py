@@ -227,8 +227,9 @@ class OutputConfig:
 @dataclass(frozen=True)
 class ParallelConfig:
     rebalance: float = number(
-        0.1, "move the slab edges when the largest rank holds more than (1 + rebalance) "
-        "times the mean number of fluid particles", gt=0.0)
+        0.01, "move the slab edges when the largest rank holds more than (1 + rebalance) "
+        "times the mean number of fluid particles (ranks wait for the fullest at every "
+        "step, and moving the edges costs little)", gt=0.0)
 
 
 @dataclass(frozen=True)

@@ -8,6 +8,7 @@ from __future__ import annotations
 import math
 import os
 from dataclasses import dataclass
+from functools import cached_property
 
 import numpy as np
 
@@ -99,8 +100,9 @@ class WallLines:
     def __len__(self) -> int:
         return len(self.names)
 
-    @property
+    @cached_property
     def any_moving(self) -> bool:
+        # asked by the guard at every step: worked out once
         return bool((self.motion >= 0).any())
 
     def shifts(self, t: float) -> np.ndarray:

@@ -2,18 +2,30 @@
 """Wall time of the dam break on 1 and 2 ranks, at the paper's resolution and 4x the particles.
 
     python scripts/scaling.py [--end 0.15] [--dx 0.005 0.0025] [--no-oversubscribe]
-                              [--set KEY=VALUE ...] [--record]
+                              [--repeat K] [--set KEY=VALUE ...] [--record]
 
 Each run is ``[mpirun -n R] parsph cases/dam_break.yaml`` with one numba
 thread per rank; the table gives wall seconds (compile excluded: the first
 step is left out), the parallel efficiency T1 / (2 T2), the share of rank 0's
 time spent communicating (rebalance, migration, halo build and refresh) and
 the load imbalance (max / mean fluid particles per rank, over the rebuilds).
+With ``--repeat K`` the serial and 2-rank runs alternate K times and each
+2-rank run's efficiency is taken against the serial run just before it (this
+machine's speed drifts by tens of percent over minutes; a pair run back to
+back does not), then the median efficiency is given.
+
+With ``--ceiling`` each pair also gets two independent serial runs at once,
+one pinned to each core: ``ceiling`` = serial time alone / the slower of the
+two. Two ranks wait for each other at every step, so they can go no faster
+than the slower of two processes that share the machine: the efficiency
+this machine allows at that moment. ``of_ceiling`` = efficiency / ceiling.
 Runs are started through :mod:`parsph.launch` (Open MPI's settings as root included).
 """
 
 import argparse
 import os
+import subprocess
+import statistics
 import tempfile
 from pathlib import Path
 
@@ -24,19 +36,46 @@ from parsph import launch
 ROOT = Path(__file__).resolve().parent.parent
 
 
-def run(ranks, dx, end, out, sets=(), oversubscribe=True):
+def case_args(dx, end, out, sets=()):
+    """``python`` arguments of one dam-break run."""
     args = ["-m", "parsph", str(ROOT / "cases" / "dam_break.yaml"),
             "--set", f"particles.dx={dx}", "--set", f"time.end={end}",
             "--set", f"output.interval={end}", "--set", "output.progress=false",
-            "--output", str(out)]
+            "--output", str(out), "--overwrite"]
     for o in sets:
         args += ["--set", o]
+    return args
+
+
+def run(ranks, dx, end, out, sets=(), oversubscribe=True):
+    args = case_args(dx, end, out, sets)
     result = launch.run(args, ranks=ranks, env=dict(os.environ, NUMBA_NUM_THREADS="1"),
                         oversubscribe=oversubscribe)
     if result.returncode != 0:
         raise SystemExit(f"scaling: run failed ({result.returncode}): {result.stderr[-2000:]}")
     with h5py.File(out, "r") as f:
         return dict(f["summary"].attrs)
+
+
+def side_by_side(dx, end, tmp, sets=()):
+    """Loop seconds of two serial runs started together, one pinned to each core."""
+    procs, outs = [], []
+    for core in (0, 1):
+        out = tmp / f"side{core}_{dx}.h5"
+        cmd = ["taskset", "-c", str(core)] + launch.command(case_args(dx, end, out, sets), 1)
+        procs.append(subprocess.Popen(cmd, env=launch.environment(dict(
+            os.environ, NUMBA_NUM_THREADS="1")), stdout=subprocess.DEVNULL,
+            stderr=subprocess.PIPE, text=True))
+        outs.append(out)
+    seconds = []
+    for proc, out in zip(procs, outs):
+        _, err = proc.communicate()
+        if proc.returncode != 0:
+            raise SystemExit(f"scaling: side-by-side run failed ({proc.returncode}): {err[-2000:]}")
+        with h5py.File(out, "r") as f:
+            a = f["summary"].attrs
+            seconds.append(float(a["wall_seconds"] - a["first_step_seconds"]))
+    return seconds
 
 
 def main():
@@ -47,6 +86,10 @@ def main():
                     help="a case override for every run")
     ap.add_argument("--no-oversubscribe", action="store_true",
                     help="start mpirun without --oversubscribe (as many cores as ranks)")
+    ap.add_argument("--repeat", type=int, default=1, metavar="K",
+                    help="alternate the serial and 2-rank runs K times (median efficiency)")
+    ap.add_argument("--ceiling", action="store_true",
+                    help="also time two serial runs at once, one per core (the machine's ceiling)")
     ap.add_argument("--record", action="store_true", help="write scripts/results/scaling.txt")
     args = ap.parse_args()
     tmp = Path(tempfile.mkdtemp(prefix="parsph-scaling-"))
@@ -56,17 +99,37 @@ def main():
              f"{'dx':>7} {'particles':>9} {'ranks':>5} {'steps':>6} {'wall_s':>8} "
              f"{'efficiency':>10} {'comm_%':>7} {'imbalance mean/max':>19}"]
     for dx in args.dx:
-        base = None
-        for ranks in (1, 2):
-            s = run(ranks, dx, args.end, tmp / f"r{ranks}_{dx}.h5", args.sets,
-                    not args.no_oversubscribe)
-            loop = s["wall_seconds"] - s["first_step_seconds"]
-            base = base or loop
-            eff = base / (ranks * loop)
-            comm = 100 * s["comm_seconds"] / s["wall_seconds"]
-            lines.append(f"{dx:7.4f} {s['particles']:9d} {ranks:5d} {s['steps']:6d} "
-                         f"{loop:8.2f} {eff:10.2f} {comm:7.1f} "
-                         f"{s['imbalance_mean']:9.3f}/{s['imbalance_max']:.3f}")
+        pairs, ceilings = [], []
+        for _ in range(args.repeat):
+            base = None
+            for ranks in (1, 2):
+                s = run(ranks, dx, args.end, tmp / f"r{ranks}_{dx}.h5", args.sets,
+                        not args.no_oversubscribe)
+                loop = s["wall_seconds"] - s["first_step_seconds"]
+                base = base or loop
+                eff = base / (ranks * loop)
+                comm = 100 * s["comm_seconds"] / s["wall_seconds"]
+                lines.append(f"{dx:7.4f} {s['particles']:9d} {ranks:5d} {s['steps']:6d} "
+                             f"{loop:8.2f} {eff:10.2f} {comm:7.1f} "
+                             f"{s['imbalance_mean']:9.3f}/{s['imbalance_max']:.3f}")
+                print(lines[-1], flush=True)
+            pairs.append(eff)
+            if args.ceiling:
+                a, b = side_by_side(dx, args.end, tmp, args.sets)
+                ceiling = base / max(a, b)
+                ceilings.append(ceiling)
+                lines.append(f"# two serial runs at once, one per core: {a:.2f} s and {b:.2f} s; "
+                             f"ceiling {ceiling:.2f}, efficiency / ceiling {eff / ceiling:.2f}")
+                print(lines[-1], flush=True)
+        if args.repeat > 1:
+            lines.append(f"# dx {dx:g}: median efficiency of {len(pairs)} back-to-back pairs "
+                         f"{statistics.median(pairs):.2f} (each: "
+                         f"{', '.join(f'{e:.2f}' for e in pairs)})")
+            print(lines[-1], flush=True)
+        if args.ceiling:
+            lines.append(f"# dx {dx:g}: median ceiling {statistics.median(ceilings):.2f}, "
+                         f"median efficiency / ceiling "
+                         f"{statistics.median(e / c for e, c in zip(pairs, ceilings)):.2f}")
             print(lines[-1], flush=True)
     text = "\n".join(lines)
     if args.record:

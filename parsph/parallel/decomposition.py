@@ -59,11 +59,18 @@ class SlabDecomposition:
 
     def balance(self, x_owned: np.ndarray) -> None:
         """Rebalance on the owned x of every rank (gathered to all)."""
-        self.set_edges_from(np.concatenate(self.cart.allgather(np.asarray(x_owned))))
+        counts = np.empty(self.size, dtype=np.int64)
+        self.cart.Allgather(np.array([len(x_owned)], dtype=np.int64), counts)
+        x_all = np.empty(int(counts.sum()))
+        self.cart.Allgatherv(np.ascontiguousarray(x_owned, dtype=np.float64), [x_all, counts])
+        self.set_edges_from(x_all)
 
     def imbalance(self, n_owned: int) -> float:
         """max / mean of the owned counts (1 is perfect; 1 when nothing is owned)."""
-        counts = np.array(self.cart.allgather(int(n_owned)), dtype=float)
+        if self.isolated:
+            return 1.0
+        counts = np.empty(self.size, dtype=np.int64)
+        self.cart.Allgather(np.array([n_owned], dtype=np.int64), counts)
         mean = counts.mean()
         return float(counts.max() / mean) if mean > 0 else 1.0
 

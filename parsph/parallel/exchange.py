@@ -28,6 +28,9 @@ class Exchange:
     """Decides, for the whole run, when to rebalance the slabs, migrate particles
     and rebuild the halos and lists, and does it; refreshes the halo in between."""
 
+    #: rebalances the log describes (the rest only count, in the run's summary)
+    LOGGED_REBALANCES = 3
+
     def __init__(self, comm, fluid_halo: float, wall_halo: float, skin: float,
                  rebalance_threshold: float, log):
         from mpi4py import MPI
@@ -104,10 +107,12 @@ class Exchange:
         walls_changed = rebalance or walls_move or not self.walls_ready
         if walls_changed:
             self.migrated += migrate(walls, self.dec)
-        if rebalance:
+        if rebalance and self.rebalances <= self.LOGGED_REBALANCES:
             after = self.dec.imbalance(fluid.n_owned)
             self.log(f"rebalanced slabs: load imbalance {imbalance:.3f} -> {after:.3f}, "
-                     f"edges {np.array2string(self.dec.edges[1:-1], precision=4)}")
+                     f"edges {np.array2string(self.dec.edges[1:-1], precision=4)}"
+                     + ("; further rebalances are counted in the summary"
+                        if self.rebalances == self.LOGGED_REBALANCES else ""))
         if arrange is not None:
             arrange(fluid)
         self.fluid_halo.build(fluid)

@@ -5,10 +5,11 @@ particles within ``width`` of each slab edge, and sends them to the rank on
 that side: counts first, then every field; what arrives is appended after the
 owned particles, the left neighbour's first. ``refresh`` (``forward_comm()``)
 then sends the current positions, velocities and densities of the same
-particles into the same slots, before each evaluation of the rates. Exchanges
-are paired ``Sendrecv`` calls on the Cartesian communicator, so a rank at the
-end of the chain talks to ``MPI.PROC_NULL`` and nothing happens: no branch on
-the number of ranks, and no traffic in a serial run.
+particles into the same slots, before each evaluation of the rates. An
+exchange puts its messages to and from both sides in flight at once, on the
+Cartesian communicator, so a rank at the end of the chain talks to
+``MPI.PROC_NULL`` and nothing happens: no branch on the number of ranks, and
+no traffic in a serial run.
 """
 
 from __future__ import annotations
@@ -17,7 +18,10 @@ import time
 
 import numpy as np
 
+from ..kernels.copies import REFRESH_WIDTH, gather_refresh, scatter_refresh
 from ..particles import ParticleSet
+from . import rows
+
 
 class Halo:
     def __init__(self, decomposition, width: float):
@@ -28,41 +32,52 @@ class Halo:
         self.n_from_left = 0
         self.n_from_right = 0
         self.refresh_seconds = 0.0
+        # a refresh's message buffers, sized at each build: out to each side, in from each
+        self._buffers = tuple(np.empty((0, REFRESH_WIDTH)) for _ in range(4))
 
-    def _exchange(self, left_data: np.ndarray, right_data: np.ndarray, n_left: int,
-                  n_right: int):
-        """Send ``left_data`` left and ``right_data`` right; receive ``n_left``
-        rows from the left and ``n_right`` from the right."""
+    def _exchange(self, to_left: np.ndarray, to_right: np.ndarray, from_left: np.ndarray,
+                  from_right: np.ndarray) -> None:
+        """Send ``to_left`` left and ``to_right`` right while receiving into
+        ``from_left`` and ``from_right`` (all four messages in flight at once)."""
         cart, dec = self.dec.cart, self.dec
-        shape = left_data.shape[1:]
-        from_left = np.empty((n_left,) + shape, dtype=left_data.dtype)
-        from_right = np.empty((n_right,) + shape, dtype=left_data.dtype)
-        # rightward shift: send to the right, receive from the left; then leftward
-        cart.Sendrecv(np.ascontiguousarray(right_data), dest=dec.right, sendtag=11,
-                      recvbuf=from_left, source=dec.left, recvtag=11)
-        cart.Sendrecv(np.ascontiguousarray(left_data), dest=dec.left, sendtag=12,
-                      recvbuf=from_right, source=dec.right, recvtag=12)
-        return from_left, from_right
+        from mpi4py import MPI
+        MPI.Request.Waitall([
+            cart.Irecv(from_left, source=dec.left, tag=11),
+            cart.Irecv(from_right, source=dec.right, tag=12),
+            cart.Isend(to_right, dest=dec.right, tag=11),
+            cart.Isend(to_left, dest=dec.left, tag=12)])
 
     def build(self, particles: ParticleSet) -> None:
-        """Drop old halo copies and receive new ones (after migration)."""
-        cart, dec = self.dec.cart, self.dec
+        """Drop old halo copies and receive new ones (after migration): the
+        counts first, then every field of the chosen particles in one message
+        each way (:mod:`.rows`)."""
+        dec = self.dec
         n = particles.n_owned
+        if dec.isolated:   # no neighbour on either side: no copies to make
+            for f in particles.FIELDS:
+                setattr(particles, f, getattr(particles, f)[:n])
+            particles.layout += 1
+            return
         x = particles.pos[:n, 0]
         self.send_left = np.flatnonzero(x < dec.lower + self.width)
         self.send_right = np.flatnonzero(x >= dec.upper - self.width)
         counts_in = np.zeros(2, dtype=np.int64)   # from left, from right
-        cart.Sendrecv(np.array([len(self.send_right)]), dest=dec.right, sendtag=1,
-                      recvbuf=counts_in[0:1], source=dec.left, recvtag=1)
-        cart.Sendrecv(np.array([len(self.send_left)]), dest=dec.left, sendtag=2,
-                      recvbuf=counts_in[1:2], source=dec.right, recvtag=2)
+        self._exchange(np.array([len(self.send_left)]), np.array([len(self.send_right)]),
+                       counts_in[0:1], counts_in[1:2])
         self.n_from_left, self.n_from_right = int(counts_in[0]), int(counts_in[1])
+        width = rows.row_width(particles)
+        from_left = np.empty((self.n_from_left, width))
+        from_right = np.empty((self.n_from_right, width))
+        self._exchange(rows.pack(particles, self.send_left),
+                       rows.pack(particles, self.send_right), from_left, from_right)
+        a, b = rows.unpack(particles, from_left), rows.unpack(particles, from_right)
         for f in particles.FIELDS:
-            arr = getattr(particles, f)[:n]
-            a, b = self._exchange(arr[self.send_left], arr[self.send_right],
-                                  self.n_from_left, self.n_from_right)
-            setattr(particles, f, np.ascontiguousarray(np.concatenate([arr, a, b])))
+            setattr(particles, f, np.concatenate([getattr(particles, f)[:n], a[f], b[f]]))
         particles.layout += 1
+        self._buffers = (np.empty((len(self.send_left), REFRESH_WIDTH)),
+                         np.empty((len(self.send_right), REFRESH_WIDTH)),
+                         np.empty((self.n_from_left, REFRESH_WIDTH)),
+                         np.empty((self.n_from_right, REFRESH_WIDTH)))
 
     def refresh(self, particles: ParticleSet) -> None:
         """Copy the owners' current positions, velocities and densities into the
@@ -71,15 +86,12 @@ class Halo:
             return
         started = time.perf_counter()
         n = particles.n_owned
-        lo, hi = n, n + self.n_from_left
+        to_left, to_right, from_left, from_right = self._buffers
+        pos, vel, rho = particles.pos, particles.vel, particles.rho
         # one message each way: rows of (x, y, vx, vy, rho)
-        def pack(index):
-            return np.column_stack([particles.pos[index], particles.vel[index],
-                                    particles.rho[index]])
-        a, b = self._exchange(pack(self.send_left), pack(self.send_right),
-                              self.n_from_left, self.n_from_right)
-        for rows, sl in ((a, slice(lo, hi)), (b, slice(hi, len(particles)))):
-            particles.pos[sl] = rows[:, 0:2]
-            particles.vel[sl] = rows[:, 2:4]
-            particles.rho[sl] = rows[:, 4]
+        gather_refresh(self.send_left, pos, vel, rho, to_left)
+        gather_refresh(self.send_right, pos, vel, rho, to_right)
+        self._exchange(to_left, to_right, from_left, from_right)
+        scatter_refresh(from_left, n, pos, vel, rho)
+        scatter_refresh(from_right, n + self.n_from_left, pos, vel, rho)
         self.refresh_seconds += time.perf_counter() - started

@@ -1,9 +1,11 @@
 """Migration: owned particles whose x left this rank's slab go to their owner.
 
 Two phases, as SWIFT's strays and LAMMPS's ``exchange()``: the counts each
-rank sends to each other are exchanged first (``alltoall``), so receivers can
-size their buffers, then the particle data (``Alltoallv``), every field of
-the particle set.
+rank sends to each other are shared first (one ``Allgather`` of the count
+matrix, so every rank knows whether anything moves at all, and receivers can
+size their buffers), then the particles, all fields packed into one row each
+(:mod:`.rows`), in one ``Alltoallv``. Most rebuilds move nothing: then the
+data phase is skipped on every rank alike.
 """
 
 from __future__ import annotations
@@ -11,6 +13,7 @@ from __future__ import annotations
 import numpy as np
 
 from ..particles import ParticleSet
+from . import rows
 
 
 def _alltoallv(comm, data: np.ndarray, send_counts: np.ndarray, recv_counts: np.ndarray):
@@ -27,26 +30,33 @@ def _alltoallv(comm, data: np.ndarray, send_counts: np.ndarray, recv_counts: np.
 
 def migrate(particles: ParticleSet, decomposition) -> int:
     """Send every owned particle outside this slab to its owner and take in
-    those that arrive; drops halo copies. Returns how many this rank sent."""
+    those that arrive (after the ones that stay, in the order sent); drops halo
+    copies. Returns how many this rank sent."""
     comm = decomposition.cart
-    n = particles.n_owned
-    if decomposition.isolated:   # one rank owns everything: nothing to send
+    n, size, rank = particles.n_owned, decomposition.size, decomposition.rank
+    owner = decomposition.owner(particles.pos[:n, 0]) if not decomposition.isolated else None
+    if owner is None:   # one rank owns everything: nothing to send
+        moving = np.zeros((1, 1), dtype=np.int64)
+    else:
+        send = np.bincount(owner, minlength=size).astype(np.int64)
+        send[rank] = 0
+        moving = np.empty((size, size), dtype=np.int64)   # moving[src, dst]
+        comm.Allgather(send, moving)
+    if not moving.any():
         if len(particles) > n:
-            particles.keep_owned(np.ones(n, dtype=bool))
+            for f in particles.FIELDS:
+                setattr(particles, f, getattr(particles, f)[:n])
+            particles.layout += 1
         return 0
-    owner = decomposition.owner(particles.pos[:n, 0])
-    leaving = owner != decomposition.rank
-    sent = int(leaving.sum())
-    order = np.argsort(owner, kind="stable")
-    send_counts = np.bincount(owner, minlength=decomposition.size).astype(np.int64)
-    send_counts[decomposition.rank] = 0
-    recv_counts = np.array(comm.alltoall(send_counts.tolist()), dtype=np.int64)
-    go = order[leaving[order]]
-    stay = ~leaving
+    leaving = owner != rank
+    go = np.flatnonzero(leaving)
+    go = go[np.argsort(owner[go], kind="stable")]
+    stay = np.flatnonzero(~leaving)
+    arrived = rows.unpack(particles, _alltoallv(comm, rows.pack(particles, go),
+                                                moving[rank], moving[:, rank].copy()))
     for f in particles.FIELDS:
-        arr = getattr(particles, f)[:n]
-        arrived = _alltoallv(comm, arr[go], send_counts, recv_counts)
-        setattr(particles, f, np.ascontiguousarray(np.concatenate([arr[stay], arrived])))
+        arr = getattr(particles, f)
+        setattr(particles, f, np.concatenate([arr[stay], arrived[f]]))
     particles.n_owned = len(particles.ids)
     particles.layout += 1
-    return sent
+    return len(go)
