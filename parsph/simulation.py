@@ -28,7 +28,7 @@ from .kernels import budgets
 from .log import rank_zero
 from .motion import fastest_wall, move_walls
 from .parallel.exchange import Exchange
-from .parallel.reduce import largest, smallest, total
+from .parallel.reduce import combine, largest, smallest, total
 from .particles import Kind, ParticleSet
 from .probes import Probes
 from .progress import Progress, want_progress
@@ -164,6 +164,12 @@ class Simulation:
         self.summary = Summary(output=str(self.path))
         #: set by a signal handler: [SIGTERM seen, SIGINT seen] on this rank
         self.signals = [0, 0]
+        #: maxima over ranks of the neighbour-list measures and the stable step
+        #: for the next step, reduced with a step's checks (None: not known)
+        self.next_measures = None
+        self.next_dt = None
+        #: the time the walls were last put at (moving walls)
+        self.walls_time = None
         #: which owned particles stay after a step (outflow), reused step to step
         self.keep = np.empty(0, dtype=np.bool_)
         self.pending_signal = None
@@ -183,8 +189,12 @@ class Simulation:
         s = self.summary
         if self.walls_move:
             self._move_walls(self.t)
-        rebuilt = self.exchange.rebuild_due(self.fluid, self.dt, self.walls if self.walls_move
-                                            else None, fastest_wall(self.lines.motions, self.t))
+        if self.next_measures is not None:   # reduced with the last step's checks
+            rebuilt = self.exchange.due(self.next_measures, self.dt)
+        else:
+            rebuilt = self.exchange.rebuild_due(self.fluid, self.dt, self.walls if self.walls_move
+                                                else None, fastest_wall(self.lines.motions, self.t))
+        self.next_measures = None
         if rebuilt:
             self._rebuild()
         self.stepper.start_step(self.fluid, halo_fresh=rebuilt)
@@ -223,15 +233,16 @@ class Simulation:
         """The step's length (the stable step reduced over ranks, or the fixed
         one), shortened to land on the next output time; stops the run when the
         automatic step falls below the guard's floor."""
-        local = stable_dt(self.par, self.evaluator, self.fluid.n_owned, self.cfl,
-                          self.force_factor)   # inf when this rank owns no fluid
         dt = self.fixed_dt
         if dt is not None:
             # a fixed step is not adapted: watch how close the flow takes it
             # to the limit (the largest ratio over ranks is taken at the end)
-            self.fixed_ratio = max(self.fixed_ratio, dt / local)
+            self.fixed_ratio = max(self.fixed_ratio, dt / self._local_dt())
         else:
-            dt = float(smallest(self.comm, [local])[0])
+            if self.next_dt is not None:   # reduced with the last step's checks
+                dt = self.next_dt
+            else:
+                dt = float(smallest(self.comm, [self._local_dt()])[0])
             if not math.isfinite(dt):  # no fluid left anywhere
                 dt = self._output_time() - self.t
         t_target = self._output_time()
@@ -243,6 +254,11 @@ class Simulation:
                                              self.force_factor, dt),
                        self.t, undo=False)
         return dt, landing
+
+    def _local_dt(self) -> float:
+        """This rank's stable step from the evaluator's rates (inf when it owns no fluid)."""
+        return stable_dt(self.par, self.evaluator, self.fluid.n_owned, self.cfl,
+                         self.force_factor)
 
     def _begin(self) -> None:
         """Build lists and halos, open the output, write the initial snapshot (or,
@@ -309,6 +325,7 @@ class Simulation:
             self.stepper.rates_valid = True
         if self.walls_move:
             w.pos[: w.n_owned] = r.fields["build_position"][r.rows(w.ids[: w.n_owned])]
+            self.walls_time = None   # not where any time has them
         self._rebuild()
         f.pos[: f.n_owned] = r.fields["position"][r.rows(f.ids[: f.n_owned])]
         if self.walls_move:
@@ -339,7 +356,9 @@ class Simulation:
 
     # ------------------------------------------------------------------ walls and ranks
     def _move_walls(self, t: float) -> None:
-        move_walls(self.walls, self.lines.motions, t, self.wall_acceleration)
+        if t != self.walls_time:
+            move_walls(self.walls, self.lines.motions, t, self.wall_acceleration)
+            self.walls_time = t
 
     def _rebuild(self) -> None:
         """Migrate, re-sort, rebuild halos, then the neighbour lists."""
@@ -448,9 +467,13 @@ class Simulation:
 
     # ------------------------------------------------------------------ after a step
     def _check_step(self, t_before: float) -> None:
-        """Guard and outflow after the step that ended at ``self.t``: one sum over
-        ranks of [trouble found, particles outside, their mass]; then either the
-        whole job stops at the last good state, or the outflow is removed."""
+        """Guard and outflow after the step that ended at ``self.t``, and what the
+        next step decides on, in one collective: the sums over ranks of [trouble
+        found, particles outside, their mass, signals seen], the maxima of the
+        neighbour-list measures (:meth:`Exchange.measures`) and, where the
+        scheme ends a step with the rates the next one starts from, the
+        smallest stable step. Then either the whole job stops at the last good
+        state, or the outflow is removed."""
         f = self.fluid
         n = f.n_owned
         finding = self.guard.inspect(f, self.t, self.stepper.step_start[0], t_before)
@@ -462,8 +485,20 @@ class Simulation:
             out_local = budgets.mark_leaving(n, f.pos, f.vel, f.rho, x0, x1, y0, y1, keep)
             if out_local:
                 out_mass = float(f.mass[:n][~keep].sum())
-        trouble, out_count, out_mass, sigterm, sigint = total(
-            self.comm, [finding is not None, out_local, out_mass, *self.signals])
+        if self.walls_move:   # where the next step starts them
+            self._move_walls(self.t)
+        measures = self.exchange.measures(f, self.walls if self.walls_move else None,
+                                          fastest_wall(self.lines.motions, self.t))
+        ahead = self.carries_rates and self.fixed_dt is None
+        sums, maxima, smallest_dt = combine(
+            self.comm, sums=[finding is not None, out_local, out_mass, *self.signals, n],
+            maxima=[*measures, n], minima=[self._local_dt() if ahead else math.inf])
+        trouble, out_count, out_mass, sigterm, sigint, fluid_total = sums
+        self.next_measures = maxima[:-1]
+        self.exchange.counts = (None if out_count else
+                                (maxima[-1], fluid_total / self.comm.Get_size()))
+        # particles removed below would have counted in the stable step
+        self.next_dt = float(smallest_dt[0]) if ahead and out_count == 0 else None
         limit = self.guard.outflow_limit(self.summary.fluid_particles)
         if trouble == 0 and self.guard.enabled and out_count > limit:
             finding = self.guard.outflow_finding(f, keep, int(out_count), limit)

@@ -12,6 +12,7 @@ then the same however many ranks there are.
 
 from __future__ import annotations
 
+import math
 import time
 
 import numpy as np
@@ -49,6 +50,9 @@ class Exchange:
         self.migrated = 0
         self.seconds = 0.0
         self.imbalance_history = []
+        #: (largest, mean) owned fluid count over ranks, when a step's checks
+        #: reduced them and nothing was added or removed since (None: count anew)
+        self.counts = None
 
     # ------------------------------------------------------------------ start
     def distribute(self, fluid: ParticleSet, walls: ParticleSet) -> None:
@@ -75,20 +79,32 @@ class Exchange:
         ranks separately, so the answer is that of a serial run. With
         ``moving_walls``, their displacement and speed count too (a fluid-wall
         pair is safe while neither moved more than half the skin)."""
-        n = fluid.n_owned
-        # [layout changed, largest displacement, largest speed]
-        local = np.zeros(3)
-        local[0] = 1.0 if self.layout_changed or self.pos_at_build is None else 0.0
-        if not local[0]:
-            if n:
-                local[1] = np.sqrt(neighbours.max_displacement2(fluid.pos, self.pos_at_build, n))
-                local[2] = np.sqrt(neighbours.max_speed2(fluid.vel, n))
-            if moving_walls is not None and len(moving_walls):
-                local[1] = max(local[1], np.sqrt(neighbours.max_displacement2(
-                    moving_walls.pos, self.walls_at_build, len(moving_walls))))
-                local[2] = max(local[2], wall_speed)
+        local = self.measures(fluid, moving_walls, wall_speed)
         self.dec.cart.Allreduce(self.MPI.IN_PLACE, local, op=self.MPI.MAX)
-        return bool(local[0] > 0.0 or local[1] + 1.5 * local[2] * dt_next > 0.5 * self.skin)
+        return self.due(local, dt_next)
+
+    def measures(self, fluid: ParticleSet, moving_walls=None, wall_speed: float = 0.0):
+        """This rank's [layout changed, largest displacement since the last
+        build, largest speed] (fluid, and ``moving_walls`` if given), whose
+        maxima over ranks :meth:`due` decides on."""
+        n = fluid.n_owned
+        if self.layout_changed or self.pos_at_build is None:
+            return np.array([1.0, 0.0, 0.0])
+        moved = speed = 0.0
+        if n:
+            moved = math.sqrt(neighbours.max_displacement2(fluid.pos, self.pos_at_build, n))
+            speed = math.sqrt(neighbours.max_speed2(fluid.vel, n))
+        if moving_walls is not None and len(moving_walls):
+            moved = max(moved, math.sqrt(neighbours.max_displacement2(
+                moving_walls.pos, self.walls_at_build, len(moving_walls))))
+            speed = max(speed, wall_speed)
+        return np.array([0.0, moved, speed])
+
+    def due(self, largest, dt_next: float) -> bool:
+        """The rebuild decision from the maxima over ranks of :meth:`measures`
+        (taken since: particles added or removed after them count too)."""
+        return bool(self.layout_changed or largest[0] > 0.0
+                    or largest[1] + 1.5 * largest[2] * dt_next > 0.5 * self.skin)
 
     def rebuild(self, fluid: ParticleSet, walls: ParticleSet, walls_move: bool,
                 arrange=None) -> None:
@@ -96,7 +112,12 @@ class Exchange:
         only, e.g. a spatial sort), and rebuild the halos. Fixed walls keep their
         halo until the slabs move."""
         started = time.perf_counter()
-        imbalance = self.dec.imbalance(fluid.n_owned)
+        if self.counts is not None:
+            largest, mean = self.counts
+            imbalance = largest / mean if mean > 0 else 1.0
+        else:
+            imbalance = self.dec.imbalance(fluid.n_owned)
+        self.counts = None
         self.imbalance_history.append(imbalance)
         rebalance = imbalance > 1.0 + self.threshold
         if rebalance:

@@ -2,8 +2,9 @@
 
 ``build`` (LAMMPS's ``borders()``) chooses, after migration, the owned
 particles within ``width`` of each slab edge, and sends them to the rank on
-that side: counts first, then every field; what arrives is appended after the
-owned particles, the left neighbour's first. ``refresh`` (``forward_comm()``)
+that side, every field in one message (the receiver probes its length);
+what arrives is appended after the owned particles, the left neighbour's
+first. ``refresh`` (``forward_comm()``)
 then sends the current positions, velocities and densities of the same
 particles into the same slots, before each evaluation of the rates. An
 exchange puts its messages to and from both sides in flight at once, on the
@@ -47,10 +48,27 @@ class Halo:
             cart.Isend(to_right, dest=dec.right, tag=11),
             cart.Isend(to_left, dest=dec.left, tag=12)])
 
+    def _exchange_rows(self, to_left: np.ndarray, to_right: np.ndarray):
+        """Send rows left and right; receive the rows from each side, however
+        many (each message is probed for its length, so no counts go first)."""
+        from mpi4py import MPI
+        cart, dec = self.dec.cart, self.dec
+        width = to_left.shape[1]
+        sends = [cart.Isend(to_right, dest=dec.right, tag=13),
+                 cart.Isend(to_left, dest=dec.left, tag=14)]
+        received = []
+        for source, tag in ((dec.left, 13), (dec.right, 14)):
+            status = MPI.Status()
+            cart.Probe(source=source, tag=tag, status=status)
+            buf = np.empty((status.Get_count(MPI.DOUBLE) // width, width))
+            cart.Recv(buf, source=source, tag=tag)
+            received.append(buf)
+        MPI.Request.Waitall(sends)
+        return received
+
     def build(self, particles: ParticleSet) -> None:
-        """Drop old halo copies and receive new ones (after migration): the
-        counts first, then every field of the chosen particles in one message
-        each way (:mod:`.rows`)."""
+        """Drop old halo copies and receive new ones (after migration): every
+        field of the chosen particles in one message each way (:mod:`.rows`)."""
         dec = self.dec
         n = particles.n_owned
         if dec.isolated:   # no neighbour on either side: no copies to make
@@ -61,15 +79,9 @@ class Halo:
         x = particles.pos[:n, 0]
         self.send_left = np.flatnonzero(x < dec.lower + self.width)
         self.send_right = np.flatnonzero(x >= dec.upper - self.width)
-        counts_in = np.zeros(2, dtype=np.int64)   # from left, from right
-        self._exchange(np.array([len(self.send_left)]), np.array([len(self.send_right)]),
-                       counts_in[0:1], counts_in[1:2])
-        self.n_from_left, self.n_from_right = int(counts_in[0]), int(counts_in[1])
-        width = rows.row_width(particles)
-        from_left = np.empty((self.n_from_left, width))
-        from_right = np.empty((self.n_from_right, width))
-        self._exchange(rows.pack(particles, self.send_left),
-                       rows.pack(particles, self.send_right), from_left, from_right)
+        from_left, from_right = self._exchange_rows(rows.pack(particles, self.send_left),
+                                                    rows.pack(particles, self.send_right))
+        self.n_from_left, self.n_from_right = len(from_left), len(from_right)
         a, b = rows.unpack(particles, from_left), rows.unpack(particles, from_right)
         for f in particles.FIELDS:
             setattr(particles, f, np.concatenate([getattr(particles, f)[:n], a[f], b[f]]))
