@@ -227,9 +227,10 @@ class OutputConfig:
 @dataclass(frozen=True)
 class ParallelConfig:
     rebalance: float = number(
-        0.01, "move the slab edges when the largest rank holds more than (1 + rebalance) "
-        "times the mean number of fluid particles (ranks wait for the fullest at every "
-        "step, and moving the edges costs little)", gt=0.0)
+        0.01, "move the slab edges when the busiest rank has more than (1 + rebalance) "
+        "times the mean work (its fluid particles times its measured seconds per particle; "
+        "ranks wait for the busiest at every step, and moving the edges costs little)",
+        gt=0.0)
 
 
 @dataclass(frozen=True)

@@ -8,6 +8,8 @@ walls' share (:mod:`parsph.boundary`). The halo copies must be fresh.
 
 from __future__ import annotations
 
+import time
+
 import numpy as np
 
 from .kernels import eos
@@ -38,6 +40,11 @@ class RateEvaluator:
         self.drho_dt = np.empty(0)
         self.acc = np.empty((0, 2))
         self.mu_max = np.empty(0)
+        #: running totals: wall seconds in :meth:`evaluate`, particle-evaluations
+        #: (owned particles summed over the calls) and calls (for the slab balance)
+        self.seconds = 0.0
+        self.units = 0
+        self.evaluations = 0
 
     def rebuild_lists(self, fluid: ParticleSet) -> None:
         """Neighbour lists for the current arrays (after migration and halo build)."""
@@ -65,6 +72,7 @@ class RateEvaluator:
 
     def evaluate(self, fluid: ParticleSet) -> None:
         """Fill ``drho_dt``, ``acc`` and ``mu_max`` of ``fluid``'s owned particles."""
+        started = time.perf_counter()
         n_all, n_owned = len(fluid), fluid.n_owned
         self._buffers(n_all, n_owned)
         pack_fluid(n_all, fluid.pos, fluid.vel, fluid.mass, fluid.rho, self.eos, self.state,
@@ -75,6 +83,9 @@ class RateEvaluator:
                    self.mu_max)
         if self.boundary is not None:
             self.boundary.add_rates(fluid, self)
+        self.seconds += time.perf_counter() - started
+        self.units += n_owned
+        self.evaluations += 1
 
     def fluid_pressure(self, fluid: ParticleSet) -> np.ndarray:
         """Tait pressure of the owned fluid now (the same bits as in the rows)."""

@@ -362,8 +362,9 @@ class Simulation:
 
     def _rebuild(self) -> None:
         """Migrate, re-sort, rebuild halos, then the neighbour lists."""
+        ev = self.evaluator
         self.exchange.rebuild(self.fluid, self.walls, walls_move=self.walls_move,
-                              arrange=self.evaluator.sort)
+                              arrange=ev.sort, work=(ev.seconds, ev.units, ev.evaluations))
         self.evaluator.rebuild_lists(self.fluid)
 
     # ------------------------------------------------------------------ budgets and output
@@ -491,12 +492,10 @@ class Simulation:
                                           fastest_wall(self.lines.motions, self.t))
         ahead = self.carries_rates and self.fixed_dt is None
         sums, maxima, smallest_dt = combine(
-            self.comm, sums=[finding is not None, out_local, out_mass, *self.signals, n],
-            maxima=[*measures, n], minima=[self._local_dt() if ahead else math.inf])
-        trouble, out_count, out_mass, sigterm, sigint, fluid_total = sums
-        self.next_measures = maxima[:-1]
-        self.exchange.counts = (None if out_count else
-                                (maxima[-1], fluid_total / self.comm.Get_size()))
+            self.comm, sums=[finding is not None, out_local, out_mass, *self.signals],
+            maxima=measures, minima=[self._local_dt() if ahead else math.inf])
+        trouble, out_count, out_mass, sigterm, sigint = sums
+        self.next_measures = maxima
         # particles removed below would have counted in the stable step
         self.next_dt = float(smallest_dt[0]) if ahead and out_count == 0 else None
         limit = self.guard.outflow_limit(self.summary.fluid_particles)

@@ -87,7 +87,7 @@ class Summary:
               f"{self.rebalances} rebalances, {self.migrated} particles migrated; "
               f"communication {self.comm_seconds:.2f} s "
               f"({100 * self.comm_seconds / max(self.wall_seconds, 1e-9):.1f}% of the wall time, "
-              f"rank 0); load imbalance (max/mean fluid per rank) mean "
+              f"rank 0); load imbalance (max/mean work per rank) mean "
               f"{self.imbalance_mean:.3f}, max {self.imbalance_max:.3f}"]
              if self.ranks > 1 else [])
 

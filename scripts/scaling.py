@@ -8,7 +8,8 @@ Each run is ``[mpirun -n R] parsph cases/dam_break.yaml`` with one numba
 thread per rank; the table gives wall seconds (compile excluded: the first
 step is left out), the parallel efficiency T1 / (2 T2), the share of rank 0's
 time spent communicating (rebalance, migration, halo build and refresh) and
-the load imbalance (max / mean fluid particles per rank, over the rebuilds).
+the load imbalance (max / mean work per rank, over the rebuilds: fluid particles
+times the rank's measured seconds per particle).
 With ``--repeat K`` the serial and 2-rank runs alternate K times and each
 2-rank run's efficiency is taken against the serial run just before it (this
 machine's speed drifts by tens of percent over minutes; a pair run back to

@@ -129,3 +129,43 @@ def test_queries_outside_the_source_grid(offset):
     expected = {(int(i), int(j)) for i, j in neighbours_bruteforce(query, len(query), source,
                                                                   len(source), radius)}
     assert listed_pairs(vl, len(query)) == expected
+
+
+def test_slab_edges_by_weight():
+    # four ranks' edges on 1000 evenly spread x, (k + 0.5) / 1000: by count the
+    # quartiles; with the first half of the particles twice as costly (total
+    # weight 1500, 375 per slab) the first slab takes the 187 particles whose
+    # running weight is within 375 (edge half-way to the 188th, 0.187), the
+    # second up to 750 (x = 0.375), the third 500 more weight ... 125 of weight 1
+    # (x = 0.625)
+    from parsph.parallel.decomposition import SlabDecomposition
+
+    class Four(SlabDecomposition):
+        def __init__(self):
+            self.size = 4
+    dec = Four()
+    x = (np.arange(1000) + 0.5) / 1000 * 1.0
+    rng = np.random.default_rng(3)
+    shuffled = rng.permutation(x)
+    dec.set_edges_from(shuffled)
+    np.testing.assert_allclose(dec.edges[1:-1], [0.25, 0.5, 0.75])
+    dec.set_edges_from(shuffled, np.where(shuffled < 0.5, 2.0, 1.0))
+    np.testing.assert_allclose(dec.edges[1:-1], [0.187, 0.375, 0.625], atol=1e-12)
+    dec.set_edges_from(shuffled, np.ones(1000))   # equal weights: the count quantiles
+    np.testing.assert_allclose(dec.edges[1:-1], [0.25, 0.5, 0.75])
+
+
+def test_rank_cost_measured_over_a_window():
+    from mpi4py import MPI
+    from parsph.parallel.exchange import Exchange
+    dom = Exchange(MPI.COMM_WORLD, fluid_halo=0.03, wall_halo=0.03, skin=0.004,
+                   rebalance_threshold=0.1, log=lambda *a: None)
+    window = dom.COST_WINDOW
+    dom._measure_cost(1.0, 1000, window - 1)    # the window is not full yet
+    assert np.isnan(dom.cost)
+    dom._measure_cost(2.0, 1000, window)         # 2 s over 1000 particle-evaluations
+    assert dom.cost == pytest.approx(2e-3)
+    dom._measure_cost(2.5, 1500, window + 10)    # too soon: kept
+    assert dom.cost == pytest.approx(2e-3)
+    dom._measure_cost(4.0, 3000, 2 * window)     # next window 1e-3 s each: averaged
+    assert dom.cost == pytest.approx(1.5e-3)

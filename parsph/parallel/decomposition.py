@@ -1,4 +1,5 @@
-"""Slab decomposition along x, with slab edges placed to balance particle counts."""
+"""Slab decomposition along x, with slab edges placed to balance the work:
+particle counts, each weighted by the measured cost per particle of its rank."""
 
 from __future__ import annotations
 
@@ -37,18 +38,26 @@ class SlabDecomposition:
         """Rank owning each x."""
         return np.searchsorted(self.edges, x, side="right") - 1
 
-    def set_edges_from(self, x_all: np.ndarray) -> None:
-        """Edges at the count quantiles of ``x_all`` (every x of the balanced
-        particles, the same array on every rank): each slab gets N / size of
-        them, the edge half-way between the last of one slab and the first of
-        the next."""
+    def set_edges_from(self, x_all: np.ndarray, weights=None) -> None:
+        """Edges at the quantiles of ``x_all`` (every x of the balanced
+        particles, the same array on every rank), by count or, with
+        ``weights`` (one per x), by weight: each slab gets 1 / size of the
+        total, the edge half-way between the last x of one slab and the first
+        of the next."""
         n = len(x_all)
         edges = np.array([-np.inf] * (self.size + 1))
         edges[-1] = np.inf
         if n:
-            xs = np.sort(x_all)
+            order = np.argsort(x_all, kind="stable")
+            xs = x_all[order]
+            if weights is not None:
+                cumulative = np.cumsum(np.asarray(weights, dtype=np.float64)[order])
             for r in range(1, self.size):
-                k = (n * r) // self.size
+                if weights is None:
+                    k = (n * r) // self.size
+                else:   # the particles whose running weight is within r / size of the total
+                    k = int(np.searchsorted(cumulative, cumulative[-1] * r / self.size,
+                                            side="right"))
                 if k <= 0:
                     edges[r] = xs[0] - 1.0
                 elif k >= n:
@@ -57,22 +66,26 @@ class SlabDecomposition:
                     edges[r] = 0.5 * (xs[k - 1] + xs[k])
         self.edges = edges
 
-    def balance(self, x_owned: np.ndarray) -> None:
-        """Rebalance on the owned x of every rank (gathered to all)."""
+    def balance(self, x_owned: np.ndarray, cost: float = 1.0) -> None:
+        """Rebalance on the owned x of every rank (gathered to all), each x
+        weighted by its owner's ``cost`` (seconds per particle, or 1 for all:
+        balance by count)."""
         counts = np.empty(self.size, dtype=np.int64)
         self.cart.Allgather(np.array([len(x_owned)], dtype=np.int64), counts)
         x_all = np.empty(int(counts.sum()))
         self.cart.Allgatherv(np.ascontiguousarray(x_owned, dtype=np.float64), [x_all, counts])
-        self.set_edges_from(x_all)
+        costs = np.empty(self.size)
+        self.cart.Allgather(np.array([cost], dtype=np.float64), costs)
+        self.set_edges_from(x_all, None if (costs == costs[0]).all() else np.repeat(costs, counts))
 
-    def imbalance(self, n_owned: int) -> float:
-        """max / mean of the owned counts (1 is perfect; 1 when nothing is owned)."""
+    def loads(self, n_owned: int, cost: float):
+        """(owned counts, costs) of every rank, this one's ``cost`` being NaN
+        when it has not been measured."""
         if self.isolated:
-            return 1.0
-        counts = np.empty(self.size, dtype=np.int64)
-        self.cart.Allgather(np.array([n_owned], dtype=np.int64), counts)
-        mean = counts.mean()
-        return float(counts.max() / mean) if mean > 0 else 1.0
+            return np.array([float(n_owned)]), np.array([cost])
+        every = np.empty((self.size, 2))
+        self.cart.Allgather(np.array([n_owned, cost], dtype=np.float64), every)
+        return every[:, 0], every[:, 1]
 
     def narrowest_slab(self) -> float:
         inner = np.diff(self.edges)[1:-1] if self.size > 2 else np.array([np.inf])

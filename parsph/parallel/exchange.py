@@ -31,6 +31,8 @@ class Exchange:
 
     #: rebalances the log describes (the rest only count, in the run's summary)
     LOGGED_REBALANCES = 3
+    #: evaluations of the rates over which a rank's cost per particle is measured
+    COST_WINDOW = 100
 
     def __init__(self, comm, fluid_halo: float, wall_halo: float, skin: float,
                  rebalance_threshold: float, log):
@@ -50,9 +52,10 @@ class Exchange:
         self.migrated = 0
         self.seconds = 0.0
         self.imbalance_history = []
-        #: (largest, mean) owned fluid count over ranks, when a step's checks
-        #: reduced them and nothing was added or removed since (None: count anew)
-        self.counts = None
+        #: this rank's seconds per particle-evaluation of the rates (NaN: not yet measured)
+        self.cost = math.nan
+        #: the evaluator's running totals when the cost was last measured
+        self.work_at = (0.0, 0.0, 0)
 
     # ------------------------------------------------------------------ start
     def distribute(self, fluid: ParticleSet, walls: ParticleSet) -> None:
@@ -106,22 +109,44 @@ class Exchange:
         return bool(self.layout_changed or largest[0] > 0.0
                     or largest[1] + 1.5 * largest[2] * dt_next > 0.5 * self.skin)
 
+    def _measure_cost(self, seconds: float, units: float, evaluations: int) -> None:
+        """Update this rank's cost (seconds per particle-evaluation) from the
+        evaluator's running totals, once a window of
+        :attr:`COST_WINDOW` evaluations has passed (the same steps on every
+        rank); averaged with the last window's, so that the machine's jitter
+        does not move the slabs to and fro."""
+        s0, u0, e0 = self.work_at
+        if evaluations - e0 < self.COST_WINDOW:
+            return
+        self.work_at = (seconds, units, evaluations)
+        if units <= u0:
+            return
+        window = (seconds - s0) / (units - u0)
+        self.cost = window if not math.isfinite(self.cost) else 0.5 * (self.cost + window)
+
     def rebuild(self, fluid: ParticleSet, walls: ParticleSet, walls_move: bool,
-                arrange=None) -> None:
+                arrange=None, work=None) -> None:
         """Rebalance if needed, migrate, ``arrange(fluid)`` (the owned particles
         only, e.g. a spatial sort), and rebuild the halos. Fixed walls keep their
-        halo until the slabs move."""
+        halo until the slabs move.
+
+        The load of a rank is its owned fluid count times its cost per
+        particle, measured from ``work``: the running (seconds, particle-
+        evaluations, evaluations) of the rates on this rank. Particles differ in
+        cost (neighbours, walls, how they lie in memory), so equal counts are
+        not equal work."""
         started = time.perf_counter()
-        if self.counts is not None:
-            largest, mean = self.counts
-            imbalance = largest / mean if mean > 0 else 1.0
-        else:
-            imbalance = self.dec.imbalance(fluid.n_owned)
-        self.counts = None
+        if work is not None:
+            self._measure_cost(*work)
+        counts, costs = self.dec.loads(fluid.n_owned, self.cost)
+        known = costs[np.isfinite(costs)]
+        costs = np.where(np.isfinite(costs), costs, known.mean() if len(known) else 1.0)
+        loads = counts * costs
+        imbalance = float(loads.max() / loads.mean()) if loads.mean() > 0 else 1.0
         self.imbalance_history.append(imbalance)
         rebalance = imbalance > 1.0 + self.threshold
         if rebalance:
-            self.dec.balance(fluid.pos[: fluid.n_owned, 0])
+            self.dec.balance(fluid.pos[: fluid.n_owned, 0], float(costs[self.dec.rank]))
             self._check_slabs()
             self.rebalances += 1
         self.migrated += migrate(fluid, self.dec)
@@ -129,7 +154,8 @@ class Exchange:
         if walls_changed:
             self.migrated += migrate(walls, self.dec)
         if rebalance and self.rebalances <= self.LOGGED_REBALANCES:
-            after = self.dec.imbalance(fluid.n_owned)
+            counts, _ = self.dec.loads(fluid.n_owned, self.cost)
+            after = float((counts * costs).max() / loads.mean())
             self.log(f"rebalanced slabs: load imbalance {imbalance:.3f} -> {after:.3f}, "
                      f"edges {np.array2string(self.dec.edges[1:-1], precision=4)}"
                      + ("; further rebalances are counted in the summary"
