@@ -2,7 +2,8 @@
 
 Every array of a :class:`ParticleSet` holds the particles this rank owns in
 ``[0, n_owned)`` and read-only halo copies of other ranks' particles after
-them. Kernels write owned entries only.
+them. Kernels write owned entries only; the one exception is the halo
+refresh's copy into the halo slots (:mod:`parsph.kernels.copies`).
 """
 
 from __future__ import annotations

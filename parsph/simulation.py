@@ -164,8 +164,8 @@ class Simulation:
         self.summary = Summary(output=str(self.path))
         #: set by a signal handler: [SIGTERM seen, SIGINT seen] on this rank
         self.signals = [0, 0]
-        #: maxima over ranks of the neighbour-list measures and the stable step
-        #: for the next step, reduced with a step's checks (None: not known)
+        #: the maxima over ranks of the neighbour-list measures and the minimum
+        #: stable step, for the next step, reduced with a step's checks (None: not known)
         self.next_measures = None
         self.next_dt = None
         #: the time the walls were last put at (moving walls)

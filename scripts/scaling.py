@@ -2,7 +2,7 @@
 """Wall time of the dam break on 1 and 2 ranks, at the paper's resolution and 4x the particles.
 
     python scripts/scaling.py [--end 0.15] [--dx 0.005 0.0025] [--no-oversubscribe]
-                              [--repeat K] [--set KEY=VALUE ...] [--record]
+                              [--repeat K] [--ceiling] [--set KEY=VALUE ...] [--record]
 
 Each run is ``[mpirun -n R] parsph cases/dam_break.yaml`` with one numba
 thread per rank; the table gives wall seconds (compile excluded: the first
@@ -16,7 +16,7 @@ machine's speed drifts by tens of percent over minutes; a pair run back to
 back does not), then the median efficiency is given.
 
 With ``--ceiling`` each pair also gets two independent serial runs at once,
-one pinned to each core: ``ceiling`` = serial time alone / the slower of the
+one pinned to each of cores 0 and 1 (``taskset``): ``ceiling`` = serial time alone / the slower of the
 two. Two ranks wait for each other at every step, so they can go no faster
 than the slower of two processes that share the machine: the efficiency
 this machine allows at that moment. ``of_ceiling`` = efficiency / ceiling.

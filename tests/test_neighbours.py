@@ -136,8 +136,8 @@ def test_slab_edges_by_weight():
     # quartiles; with the first half of the particles twice as costly (total
     # weight 1500, 375 per slab) the first slab takes the 187 particles whose
     # running weight is within 375 (edge half-way to the 188th, 0.187), the
-    # second up to 750 (x = 0.375), the third 500 more weight ... 125 of weight 1
-    # (x = 0.625)
+    # second those within 750 (375 particles, x = 0.375), the third those
+    # within 1125 (the 500 of weight 2 and 125 of weight 1, x = 0.625)
     from parsph.parallel.decomposition import SlabDecomposition
 
     class Four(SlabDecomposition):
@@ -161,11 +161,13 @@ def test_rank_cost_measured_over_a_window():
     dom = Exchange(MPI.COMM_WORLD, fluid_halo=0.03, wall_halo=0.03, skin=0.004,
                    rebalance_threshold=0.1, log=lambda *a: None)
     window = dom.COST_WINDOW
-    dom._measure_cost(1.0, 1000, window - 1)    # the window is not full yet
+    dom._measure_cost(5.0, 1000, window)         # the first window (compilation): left out
     assert np.isnan(dom.cost)
-    dom._measure_cost(2.0, 1000, window)         # 2 s over 1000 particle-evaluations
+    dom._measure_cost(6.0, 2000, 2 * window - 1)   # the window is not full yet
+    assert np.isnan(dom.cost)
+    dom._measure_cost(7.0, 2000, 2 * window)     # 2 s over 1000 particle-evaluations
     assert dom.cost == pytest.approx(2e-3)
-    dom._measure_cost(2.5, 1500, window + 10)    # too soon: kept
+    dom._measure_cost(7.5, 2500, 2 * window + 10)  # too soon: kept
     assert dom.cost == pytest.approx(2e-3)
-    dom._measure_cost(4.0, 3000, 2 * window)     # next window 1e-3 s each: averaged
+    dom._measure_cost(9.0, 4000, 3 * window)     # next window 1e-3 s each: averaged
     assert dom.cost == pytest.approx(1.5e-3)

@@ -54,8 +54,13 @@ class Exchange:
         self.imbalance_history = []
         #: this rank's seconds per particle-evaluation of the rates (NaN: not yet measured)
         self.cost = math.nan
-        #: the evaluator's running totals when the cost was last measured
+        #: the evaluator's running totals when the cost was last measured, and
+        #: how many windows have passed
         self.work_at = (0.0, 0.0, 0)
+        self.windows = 0
+        #: the load imbalance the last rebalance left (whole lattice columns move
+        #: together, so an exact split may not exist: no move unless it can gain)
+        self.reached = 1.0
 
     # ------------------------------------------------------------------ start
     def distribute(self, fluid: ParticleSet, walls: ParticleSet) -> None:
@@ -113,13 +118,15 @@ class Exchange:
         """Update this rank's cost (seconds per particle-evaluation) from the
         evaluator's running totals, once a window of
         :attr:`COST_WINDOW` evaluations has passed (the same steps on every
-        rank); averaged with the last window's, so that the machine's jitter
-        does not move the slabs to and fro."""
+        rank): a running average in which each new window weighs half, so that
+        the machine's jitter does not move the slabs to and fro. The first
+        window is left out: it holds the kernels' compilation or loading."""
         s0, u0, e0 = self.work_at
         if evaluations - e0 < self.COST_WINDOW:
             return
         self.work_at = (seconds, units, evaluations)
-        if units <= u0:
+        self.windows += 1
+        if units <= u0 or self.windows == 1:
             return
         window = (seconds - s0) / (units - u0)
         self.cost = window if not math.isfinite(self.cost) else 0.5 * (self.cost + window)
@@ -144,7 +151,7 @@ class Exchange:
         loads = counts * costs
         imbalance = float(loads.max() / loads.mean()) if loads.mean() > 0 else 1.0
         self.imbalance_history.append(imbalance)
-        rebalance = imbalance > 1.0 + self.threshold
+        rebalance = imbalance > 1.0 + self.threshold and imbalance > self.reached + self.threshold
         if rebalance:
             self.dec.balance(fluid.pos[: fluid.n_owned, 0], float(costs[self.dec.rank]))
             self._check_slabs()
@@ -153,9 +160,12 @@ class Exchange:
         walls_changed = rebalance or walls_move or not self.walls_ready
         if walls_changed:
             self.migrated += migrate(walls, self.dec)
-        if rebalance and self.rebalances <= self.LOGGED_REBALANCES:
+        if rebalance:
             counts, _ = self.dec.loads(fluid.n_owned, self.cost)
+            # with the costs measured before the move: an estimate
             after = float((counts * costs).max() / loads.mean())
+            self.reached = after
+        if rebalance and self.rebalances <= self.LOGGED_REBALANCES:
             self.log(f"rebalanced slabs: load imbalance {imbalance:.3f} -> {after:.3f}, "
                      f"edges {np.array2string(self.dec.edges[1:-1], precision=4)}"
                      + ("; further rebalances are counted in the summary"

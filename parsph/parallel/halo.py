@@ -9,8 +9,9 @@ then sends the current positions, velocities and densities of the same
 particles into the same slots, before each evaluation of the rates. An
 exchange puts its messages to and from both sides in flight at once, on the
 Cartesian communicator, so a rank at the end of the chain talks to
-``MPI.PROC_NULL`` and nothing happens: no branch on the number of ranks, and
-no traffic in a serial run.
+``MPI.PROC_NULL`` and nothing happens; a rank with no neighbour on either
+side (a serial run) skips both, so a serial run has no halo traffic and no
+halo work.
 """
 
 from __future__ import annotations
@@ -33,6 +34,8 @@ class Halo:
         self.n_from_left = 0
         self.n_from_right = 0
         self.refresh_seconds = 0.0
+        #: the particles' ``layout`` when this halo was built
+        self.built_layout = None
         # a refresh's message buffers, sized at each build: out to each side, in from each
         self._buffers = tuple(np.empty((0, REFRESH_WIDTH)) for _ in range(4))
 
@@ -86,6 +89,7 @@ class Halo:
         for f in particles.FIELDS:
             setattr(particles, f, np.concatenate([getattr(particles, f)[:n], a[f], b[f]]))
         particles.layout += 1
+        self.built_layout = particles.layout
         self._buffers = (np.empty((len(self.send_left), REFRESH_WIDTH)),
                          np.empty((len(self.send_right), REFRESH_WIDTH)),
                          np.empty((self.n_from_left, REFRESH_WIDTH)),
@@ -96,6 +100,10 @@ class Halo:
         halo slots (the particles and their order are those of the last build)."""
         if self.dec.isolated:   # no neighbour on either side: nothing to copy
             return
+        if particles.layout != self.built_layout:
+            # the compiled copies below would write past arrays that changed size
+            raise RuntimeError("halo refresh of particles added, removed or reordered "
+                               "since the halo was built")
         started = time.perf_counter()
         n = particles.n_owned
         to_left, to_right, from_left, from_right = self._buffers
