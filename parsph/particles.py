@@ -73,6 +73,13 @@ class ParticleSet:
             arr[:n] = arr[:n][order]
         self.layout += 1
 
+    def drop_halo(self) -> None:
+        """Drop the halo copies, keeping the owned particles as they are."""
+        if len(self.ids) > self.n_owned:
+            for f in self.FIELDS:
+                setattr(self, f, getattr(self, f)[: self.n_owned])
+            self.layout += 1
+
     def keep_owned(self, keep: np.ndarray) -> None:
         """Drop the owned particles where ``keep`` is False, and all halo copies."""
         for f in self.FIELDS:

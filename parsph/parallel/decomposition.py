@@ -66,17 +66,16 @@ class SlabDecomposition:
                     edges[r] = 0.5 * (xs[k - 1] + xs[k])
         self.edges = edges
 
-    def balance(self, x_owned: np.ndarray, cost: float = 1.0) -> None:
+    def balance(self, x_owned: np.ndarray, counts, costs) -> np.ndarray:
         """Rebalance on the owned x of every rank (gathered to all), each x
-        weighted by its owner's ``cost`` (seconds per particle, or 1 for all:
-        balance by count)."""
-        counts = np.empty(self.size, dtype=np.int64)
-        self.cart.Allgather(np.array([len(x_owned)], dtype=np.int64), counts)
+        weighted by its owner's cost; ``counts`` and ``costs`` are every rank's,
+        as :meth:`loads` gave them (equal costs: balance by count). Returns
+        how many of the x each slab owns now."""
+        counts = np.asarray(counts).astype(np.int64)
         x_all = np.empty(int(counts.sum()))
         self.cart.Allgatherv(np.ascontiguousarray(x_owned, dtype=np.float64), [x_all, counts])
-        costs = np.empty(self.size)
-        self.cart.Allgather(np.array([cost], dtype=np.float64), costs)
         self.set_edges_from(x_all, None if (costs == costs[0]).all() else np.repeat(costs, counts))
+        return np.bincount(self.owner(x_all), minlength=self.size)
 
     def loads(self, n_owned: int, cost: float):
         """(owned counts, costs) of every rank, this one's ``cost`` being NaN

@@ -153,18 +153,16 @@ class Exchange:
         self.imbalance_history.append(imbalance)
         rebalance = imbalance > 1.0 + self.threshold and imbalance > self.reached + self.threshold
         if rebalance:
-            self.dec.balance(fluid.pos[: fluid.n_owned, 0], float(costs[self.dec.rank]))
+            counts = self.dec.balance(fluid.pos[: fluid.n_owned, 0], counts, costs)
+            # with the costs measured before the move: an estimate
+            after = float((counts * costs).max() / loads.mean())
+            self.reached = after
             self._check_slabs()
             self.rebalances += 1
         self.migrated += migrate(fluid, self.dec)
         walls_changed = rebalance or walls_move or not self.walls_ready
         if walls_changed:
             self.migrated += migrate(walls, self.dec)
-        if rebalance:
-            counts, _ = self.dec.loads(fluid.n_owned, self.cost)
-            # with the costs measured before the move: an estimate
-            after = float((counts * costs).max() / loads.mean())
-            self.reached = after
         if rebalance and self.rebalances <= self.LOGGED_REBALANCES:
             self.log(f"rebalanced slabs: load imbalance {imbalance:.3f} -> {after:.3f}, "
                      f"edges {np.array2string(self.dec.edges[1:-1], precision=4)}"

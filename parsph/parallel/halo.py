@@ -75,8 +75,7 @@ class Halo:
         dec = self.dec
         n = particles.n_owned
         if dec.isolated:   # no neighbour on either side: no copies to make
-            for f in particles.FIELDS:
-                setattr(particles, f, getattr(particles, f)[:n])
+            particles.drop_halo()
             particles.layout += 1
             return
         x = particles.pos[:n, 0]

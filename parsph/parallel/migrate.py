@@ -32,21 +32,18 @@ def migrate(particles: ParticleSet, decomposition) -> int:
     """Send every owned particle outside this slab to its owner and take in
     those that arrive (after the ones that stay, in the order sent); drops halo
     copies. Returns how many this rank sent."""
+    if decomposition.isolated:   # one rank owns everything: nothing to send
+        particles.drop_halo()
+        return 0
     comm = decomposition.cart
     n, size, rank = particles.n_owned, decomposition.size, decomposition.rank
-    owner = decomposition.owner(particles.pos[:n, 0]) if not decomposition.isolated else None
-    if owner is None:   # one rank owns everything: nothing to send
-        moving = np.zeros((1, 1), dtype=np.int64)
-    else:
-        send = np.bincount(owner, minlength=size).astype(np.int64)
-        send[rank] = 0
-        moving = np.empty((size, size), dtype=np.int64)   # moving[src, dst]
-        comm.Allgather(send, moving)
+    owner = decomposition.owner(particles.pos[:n, 0])
+    send = np.bincount(owner, minlength=size).astype(np.int64)
+    send[rank] = 0
+    moving = np.empty((size, size), dtype=np.int64)   # moving[src, dst]
+    comm.Allgather(send, moving)
     if not moving.any():
-        if len(particles) > n:
-            for f in particles.FIELDS:
-                setattr(particles, f, getattr(particles, f)[:n])
-            particles.layout += 1
+        particles.drop_halo()
         return 0
     leaving = owner != rank
     go = np.flatnonzero(leaving)
