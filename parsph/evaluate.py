@@ -52,10 +52,11 @@ class RateEvaluator:
         if self.boundary is not None:
             self.boundary.rebuild_lists(fluid)
 
-    def sort(self, fluid: ParticleSet) -> None:
-        """Put the owned particles in spatial order, so that neighbours sit close
-        together in memory (the pair loop then reads few cache lines per particle)."""
-        fluid.reorder_owned(self.fluid_list.spatial_order(fluid))
+    def spatial_order(self, fluid: ParticleSet) -> np.ndarray:
+        """The owned particles' spatial order (a permutation), which a rebuild
+        puts them in so that neighbours sit close together in memory (the pair
+        loop then reads few cache lines per particle)."""
+        return self.fluid_list.spatial_order(fluid)
 
     def buffers_for(self, fluid: ParticleSet) -> None:
         """Arrays sized for ``fluid``'s current particles."""

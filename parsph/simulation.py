@@ -364,7 +364,8 @@ class Simulation:
         """Migrate, re-sort, rebuild halos, then the neighbour lists."""
         ev = self.evaluator
         self.exchange.rebuild(self.fluid, self.walls, walls_move=self.walls_move,
-                              arrange=ev.sort, work=(ev.seconds, ev.units, ev.evaluations))
+                              order=ev.spatial_order,
+                              work=(ev.seconds, ev.units, ev.evaluations))
         self.evaluator.rebuild_lists(self.fluid)
 
     # ------------------------------------------------------------------ budgets and output

@@ -119,7 +119,65 @@ def rebuild_decision(out):
     assert due, "each rank alone is below half the skin; together they are above it"
 
 
-CHECKS = {"rebuild_decision": rebuild_decision, "halo_exact": halo_exact, "empty_rank": empty_rank,
+def neighbour_migration(out):
+    """Migration in the halo's messages (``Halo.build_migrating``) leaves every
+    rank the same owned particles and halo copies as migration followed by a
+    halo build, with the owned ones permuted as asked, and its refresh puts
+    each owner's new values in the copies; a run's rebuilds between rebalances
+    go that way."""
+    from parsph.parallel.halo import Halo
+    from parsph.parallel.migrate import migrate
+    from parsph.particles import ParticleSet
+    sim = dam_break(out, "time.end=0.05", "output.interval=0.05")
+    sim.run()
+    ex = sim.exchange
+    assert 0 < ex.builds_migrating < ex.rebuilds, (ex.builds_migrating, ex.rebuilds)
+    f, dec, width = sim.fluid, ex.dec, ex.fluid_halo.width
+    n = f.n_owned
+    # every particle 0.4 skin to the right or left (by id), so some cross each edge
+    shift = np.where(f.ids[:n] % 2 == 0, 0.4, -0.4) * ex.skin
+    assert dec.narrowest_slab() > width + 0.4 * ex.skin
+
+    def moved_copy():
+        c = ParticleSet(*(getattr(f, k)[:n].copy() for k in f.BASE_FIELDS),
+                        extra={k: getattr(f, k)[:n].copy()
+                               for k in f.FIELDS[len(f.BASE_FIELDS):]})
+        c.pos[:, 0] += shift
+        return c
+
+    def by_id_descending(ps):
+        return np.argsort(-ps.ids[: ps.n_owned], kind="stable")
+
+    a, b = moved_copy(), moved_copy()
+    halo_a, halo_b = Halo(dec, width), Halo(dec, width)
+    sent = halo_a.build_migrating(a, order=by_id_descending)
+    assert sent == migrate(b, dec)
+    b.reorder_owned(by_id_descending(b))
+    halo_b.build(b)
+    assert COMM.allreduce(sent) > 0, "some particles crossed an edge"
+    assert a.n_owned == b.n_owned and len(a) == len(b)
+    m = a.n_owned
+    assert np.array_equal(a.ids[:m], b.ids[:m]), "the same owned particles in the same order"
+    ha, hb = np.argsort(a.ids[m:]), np.argsort(b.ids[m:])
+    for name in a.FIELDS:
+        x, y = getattr(a, name), getattr(b, name)
+        assert np.array_equal(x[:m], y[:m]), name
+        assert np.array_equal(x[m:][ha], y[m:][hb]), name
+    # the owners' values change; a refresh brings them to every copy
+    a.pos[:m] += 1e-3 * a.ids[:m, None]
+    a.vel[:m] -= 1e-3 * a.ids[:m, None]
+    a.rho[:m] += 1e-2 * a.ids[:m]
+    halo_a.refresh(a)
+    owned = COMM.allgather({int(i): (p.copy(), v.copy(), r) for i, p, v, r in
+                            zip(a.ids[:m], a.pos[:m], a.vel[:m], a.rho[:m])})
+    table = {k: v for d in owned for k, v in d.items()}
+    assert len(a) > m
+    for k in range(m, len(a)):
+        p, v, r = table[int(a.ids[k])]
+        assert np.array_equal(a.pos[k], p) and np.array_equal(a.vel[k], v) and a.rho[k] == r
+
+
+CHECKS = {"rebuild_decision": rebuild_decision, "neighbour_migration": neighbour_migration, "halo_exact": halo_exact, "empty_rank": empty_rank,
           "late_ranks": late_ranks, "failing_rank": failing_rank}
 
 if __name__ == "__main__":

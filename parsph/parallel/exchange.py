@@ -46,8 +46,13 @@ class Exchange:
         self.log = log
         self.pos_at_build = None
         self.layout_changed = True
+        #: the largest displacement over all ranks since the last build, as the
+        #: last rebuild decision saw it (inf: unknown)
+        self.moved = math.inf
         self.walls_ready = False
         self.rebuilds = 0
+        #: rebuilds whose migration travelled in the halo's messages
+        self.builds_migrating = 0
         self.rebalances = 0
         self.migrated = 0
         self.seconds = 0.0
@@ -111,6 +116,8 @@ class Exchange:
     def due(self, largest, dt_next: float) -> bool:
         """The rebuild decision from the maxima over ranks of :meth:`measures`
         (taken since: particles added or removed after them count too)."""
+        # how far any particle can be from where the last build found it
+        self.moved = math.inf if self.layout_changed or largest[0] > 0.0 else float(largest[1])
         return bool(self.layout_changed or largest[0] > 0.0
                     or largest[1] + 1.5 * largest[2] * dt_next > 0.5 * self.skin)
 
@@ -132,16 +139,24 @@ class Exchange:
         self.cost = window if not math.isfinite(self.cost) else 0.5 * (self.cost + window)
 
     def rebuild(self, fluid: ParticleSet, walls: ParticleSet, walls_move: bool,
-                arrange=None, work=None) -> None:
-        """Rebalance if needed, migrate, ``arrange(fluid)`` (the owned particles
-        only, e.g. a spatial sort), and rebuild the halos. Fixed walls keep their
-        halo until the slabs move.
+                order=None, work=None) -> None:
+        """Rebalance if needed, migrate, put the owned fluid in ``order(fluid)``
+        (a permutation, e.g. the spatial order), and rebuild the halos. Fixed
+        walls keep their halo until the slabs move.
 
         The load of a rank is its owned fluid count times its cost per
         particle, measured from ``work``: the running (seconds, particle-
         evaluations, evaluations) of the rates on this rank. Particles differ in
         cost (neighbours, walls, how they lie in memory), so equal counts are
-        not equal work."""
+        not equal work.
+
+        Between rebalances a particle moves less than half the skin from one
+        build to the next, so it can only have gone to a neighbour slab: then
+        migration travels in the halo build's messages
+        (:meth:`Halo.build_migrating`, one message each way instead of a count
+        exchange, the particles, and the halo). Otherwise (the first build, a
+        rebalance, particles removed, slabs too narrow) :func:`.migrate` sends
+        them wherever they belong."""
         started = time.perf_counter()
         if work is not None:
             self._measure_cost(*work)
@@ -159,24 +174,35 @@ class Exchange:
             self.reached = after
             self._check_slabs()
             self.rebalances += 1
-        self.migrated += migrate(fluid, self.dec)
         walls_changed = rebalance or walls_move or not self.walls_ready
-        if walls_changed:
-            self.migrated += migrate(walls, self.dec)
+        # every particle is still in its slab or a neighbour one, and not within
+        # a halo width of that one's far edge
+        wide = max(self.fluid_halo.width, self.wall_halo.width) + self.moved
+        nearby = not rebalance and self.walls_ready and self.dec.narrowest_slab() > wide
+        if nearby and not self.dec.isolated:
+            self.builds_migrating += 1
+            self.migrated += self.fluid_halo.build_migrating(fluid, order)
+            if walls_changed:
+                self.migrated += self.wall_halo.build_migrating(walls)
+        else:
+            self.migrated += migrate(fluid, self.dec)
+            if walls_changed:
+                self.migrated += migrate(walls, self.dec)
+            if order is not None:
+                fluid.reorder_owned(order(fluid))
+            self.fluid_halo.build(fluid)
+            if walls_changed:
+                self.wall_halo.build(walls)
         if rebalance and self.rebalances <= self.LOGGED_REBALANCES:
             self.log(f"rebalanced slabs: load imbalance {imbalance:.3f} -> {after:.3f}, "
                      f"edges {np.array2string(self.dec.edges[1:-1], precision=4)}"
                      + ("; further rebalances are counted in the summary"
                         if self.rebalances == self.LOGGED_REBALANCES else ""))
-        if arrange is not None:
-            arrange(fluid)
-        self.fluid_halo.build(fluid)
-        if walls_changed:
-            self.wall_halo.build(walls)
-            self.walls_ready = True
+        self.walls_ready = True
         self.pos_at_build = fluid.pos[: fluid.n_owned].copy()
         self.walls_at_build = walls.pos.copy()
         self.layout_changed = False
+        self.moved = math.inf
         self.rebuilds += 1
         self.seconds += time.perf_counter() - started
 

@@ -4,7 +4,9 @@
 particles within ``width`` of each slab edge, and sends them to the rank on
 that side, every field in one message (the receiver probes its length);
 what arrives is appended after the owned particles, the left neighbour's
-first. ``refresh`` (``forward_comm()``)
+first. ``build_migrating`` does migration to the neighbour slabs and the
+build in one message each way (the emigrants first), the emigrants staying
+as halo copies. ``refresh`` (``forward_comm()``)
 then sends the current positions, velocities and densities of the same
 particles into the same slots, before each evaluation of the rates. An
 exchange puts its messages to and from both sides in flight at once, on the
@@ -69,6 +71,77 @@ class Halo:
         MPI.Request.Waitall(sends)
         return received
 
+    def build_migrating(self, particles: ParticleSet, order=None) -> int:
+        """Migration to the neighbour slabs and the halo build in one message
+        each way; returns how many particles this rank sent away.
+
+        Valid only when no particle can have left the neighbour slabs or come
+        within ``width`` of its new slab's far edge since the slabs were last
+        drawn (:meth:`Exchange.rebuild` checks the largest displacement against
+        the narrowest slab). Each side's message holds the emigrants to that
+        side, then the staying particles within ``width`` of that edge. The
+        emigrants stay here as halo copies (the neighbour's new particles
+        within ``width`` of the edge are its staying ones and these), after the
+        copies received from that side; the neighbour sends the same particles
+        in the same order at each refresh. ``order(particles)``, if given, is a
+        permutation the owned particles are put in (halo copies stay), as
+        after :func:`.migrate`."""
+        dec, width = self.dec, self.width
+        n = particles.n_owned
+        x = particles.pos[:n, 0]
+        lower, upper = dec.lower, dec.upper
+        to_left = np.flatnonzero(x < lower)
+        to_right = np.flatnonzero(x >= upper)
+        staying = (x >= lower) & (x < upper)
+        stay = np.flatnonzero(staying)
+        x_stay = x[stay]
+        near_left = np.flatnonzero(x_stay < lower + width)     # positions within ``stay``
+        near_right = np.flatnonzero(x_stay >= upper - width)
+        messages = []
+        for going, near in ((to_left, near_left), (to_right, near_right)):
+            message = rows.pack(particles, np.concatenate([going, stay[near]]))
+            # the first column of an extra leading row: how many are emigrants
+            header = np.zeros((1, message.shape[1]))
+            header[0, 0] = len(going)
+            messages.append(np.concatenate([header, message]))
+        got_left, got_right = self._exchange_rows(*messages)
+        parts = []
+        for got in (got_left, got_right):
+            k = int(got[0, 0]) if len(got) else 0
+            parts.append((rows.unpack(particles, got[1:1 + k]),
+                          rows.unpack(particles, got[1 + k:])))
+        (in_left, halo_left), (in_right, halo_right) = parts
+        k_left, k_right = len(in_left["ids"]), len(in_right["ids"])
+        for f in particles.FIELDS:
+            arr = getattr(particles, f)
+            setattr(particles, f, np.concatenate([
+                arr[stay], in_left[f], in_right[f],                 # owned
+                halo_left[f], arr[to_left], halo_right[f], arr[to_right]]))   # halo
+        owned = len(stay) + k_left + k_right
+        particles.n_owned = owned
+        self.n_from_left = len(halo_left["ids"]) + len(to_left)
+        self.n_from_right = len(halo_right["ids"]) + len(to_right)
+        send_left = np.concatenate([near_left, len(stay) + np.arange(k_left)])
+        send_right = np.concatenate([near_right, len(stay) + k_left + np.arange(k_right)])
+        particles.layout += 1
+        if order is not None:
+            permutation = order(particles)
+            particles.reorder_owned(permutation)
+            new_place = np.empty(owned, dtype=np.int64)   # where each owned particle went
+            new_place[permutation] = np.arange(owned)
+            send_left, send_right = new_place[send_left], new_place[send_right]
+        self.send_left, self.send_right = send_left, send_right
+        self._built(particles)
+        return len(to_left) + len(to_right)
+
+    def _built(self, particles: ParticleSet) -> None:
+        """Record the layout the send lists index, and size the refresh buffers."""
+        self.built_layout = particles.layout
+        self._buffers = (np.empty((len(self.send_left), REFRESH_WIDTH)),
+                         np.empty((len(self.send_right), REFRESH_WIDTH)),
+                         np.empty((self.n_from_left, REFRESH_WIDTH)),
+                         np.empty((self.n_from_right, REFRESH_WIDTH)))
+
     def build(self, particles: ParticleSet) -> None:
         """Drop old halo copies and receive new ones (after migration): every
         field of the chosen particles in one message each way (:mod:`.rows`)."""
@@ -88,11 +161,7 @@ class Halo:
         for f in particles.FIELDS:
             setattr(particles, f, np.concatenate([getattr(particles, f)[:n], a[f], b[f]]))
         particles.layout += 1
-        self.built_layout = particles.layout
-        self._buffers = (np.empty((len(self.send_left), REFRESH_WIDTH)),
-                         np.empty((len(self.send_right), REFRESH_WIDTH)),
-                         np.empty((self.n_from_left, REFRESH_WIDTH)),
-                         np.empty((self.n_from_right, REFRESH_WIDTH)))
+        self._built(particles)
 
     def refresh(self, particles: ParticleSet) -> None:
         """Copy the owners' current positions, velocities and densities into the

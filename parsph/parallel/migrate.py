@@ -6,6 +6,11 @@ matrix, so every rank knows whether anything moves at all, and receivers can
 size their buffers), then the particles, all fields packed into one row each
 (:mod:`.rows`), in one ``Alltoallv``. Most rebuilds move nothing: then the
 data phase is skipped on every rank alike.
+
+This is the general path: the first build, after a rebalance, after particles
+were removed. Between rebalances particles can only reach a neighbour slab,
+and travel in the halo build's messages instead
+(:meth:`parsph.parallel.halo.Halo.build_migrating`).
 """
 
 from __future__ import annotations
