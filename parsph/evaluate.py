@@ -71,13 +71,24 @@ class RateEvaluator:
             self.acc = np.empty((n_owned, 2))
             self.mu_max = np.empty(n_owned)
 
-    def evaluate(self, fluid: ParticleSet) -> None:
-        """Fill ``drho_dt``, ``acc`` and ``mu_max`` of ``fluid``'s owned particles."""
+    def evaluate(self, fluid: ParticleSet, refresh=None) -> None:
+        """Fill ``drho_dt``, ``acc`` and ``mu_max`` of ``fluid``'s owned particles.
+        ``refresh``: a halo refresh in flight (:meth:`Halo.start_refresh`), or
+        None when the halo copies are fresh; it is finished after the owned
+        rows are packed, so the packing runs while its messages travel."""
         started = time.perf_counter()
         n_all, n_owned = len(fluid), fluid.n_owned
         self._buffers(n_all, n_owned)
-        pack_fluid(n_all, fluid.pos, fluid.vel, fluid.mass, fluid.rho, self.eos, self.state,
-                   self.pressure)
+        args = (fluid.pos, fluid.vel, fluid.mass, fluid.rho, self.eos, self.state, self.pressure)
+        if refresh is None:
+            pack_fluid(0, n_all, *args)
+        else:
+            pack_fluid(0, n_owned, *args)
+            waited = time.perf_counter()
+            refresh.finish()
+            # the wait is the other ranks' time, not this rank's cost
+            started += time.perf_counter() - waited
+            pack_fluid(n_owned, n_all, *args)
         near = self.fluid_list
         pair_rates(n_owned, self.state, self.state, near.count, near.table, self.kern,
                    self.visc, self.flow, FLUID_PAIRS, False, self.drho_dt, self.acc,

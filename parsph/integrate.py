@@ -64,12 +64,12 @@ def initial_dt_limit(par: Parameters, max_density: float, cfl: float, force_fact
     return min(limit, par.viscous_dt_limit)
 
 
-def make_stepper(scheme: str, evaluator: RateEvaluator, fluid: ParticleSet, refresh_halo,
+def make_stepper(scheme: str, evaluator: RateEvaluator, fluid: ParticleSet, start_refresh,
                  move_walls=None):
     """The stepper of ``time.scheme`` (``fluid`` gets what the scheme carries)."""
     if scheme == "kick_drift_kick":
-        return KickDriftKick(evaluator, fluid, refresh_halo, move_walls)
-    return PredictorCorrector(evaluator, refresh_halo, move_walls)
+        return KickDriftKick(evaluator, fluid, start_refresh, move_walls)
+    return PredictorCorrector(evaluator, start_refresh, move_walls)
 
 
 def restore_owned(fluid: ParticleSet, pos, vel, rho) -> None:
@@ -84,15 +84,16 @@ class PredictorCorrector:
     """Advances the owned fluid particles (and the boundary method's own state,
     if it has one) by one step of length dt.
 
-    ``refresh_halo(fluid)`` is called whenever owned values have changed and
-    the rates are about to read neighbours' values; ``move_walls(t)`` (None in a
+    ``start_refresh(fluid)`` is called whenever owned values have changed and
+    the rates are about to read neighbours' values (it puts the halo refresh in
+    flight; the evaluation of the rates finishes it); ``move_walls(t)`` (None in a
     scene without moving walls) puts the walls where they are at t.
     """
 
-    def __init__(self, evaluator: RateEvaluator, refresh_halo, move_walls=None):
+    def __init__(self, evaluator: RateEvaluator, start_refresh, move_walls=None):
         self.evaluator = evaluator
         self.boundary = evaluator.boundary
-        self.refresh_halo = refresh_halo
+        self.start_refresh = start_refresh
         self.move_walls = move_walls
         self.step_start = None
 
@@ -100,9 +101,7 @@ class PredictorCorrector:
         """Rates at t^n (they also set the step length); the caller has put any
         moving walls where they are at t^n (it needs them there to decide on a
         neighbour-list rebuild first)."""
-        if not halo_fresh:
-            self.refresh_halo(fluid)
-        self.evaluator.evaluate(fluid)
+        self.evaluator.evaluate(fluid, None if halo_fresh else self.start_refresh(fluid))
 
     def finish_step(self, fluid: ParticleSet, dt: float, t: float = 0.0) -> None:
         """Predict, re-evaluate at the half step (walls where they are then), correct."""
@@ -117,10 +116,10 @@ class PredictorCorrector:
         if self.boundary is not None:
             self.boundary.start_step()
             self.boundary.predict(0.5 * dt)
-        self.refresh_halo(fluid)
+        refresh = self.start_refresh(fluid)
         if self.move_walls is not None:
             self.move_walls(t + 0.5 * dt)
-        ev.evaluate(fluid)
+        ev.evaluate(fluid, refresh)
         stepping.correct(n, dt, pos_start, vel_start, rho_start, ev.acc, ev.drho_dt,
                          fluid.pos, fluid.vel, fluid.rho)
         if self.boundary is not None:
@@ -153,11 +152,11 @@ class KickDriftKick:
     (the case refuses dynamic walls with this scheme).
     """
 
-    def __init__(self, evaluator: RateEvaluator, fluid: ParticleSet, refresh_halo,
+    def __init__(self, evaluator: RateEvaluator, fluid: ParticleSet, start_refresh,
                  move_walls=None):
         assert evaluator.boundary is None or not evaluator.boundary.info.wall_state
         self.evaluator = evaluator
-        self.refresh_halo = refresh_halo
+        self.start_refresh = start_refresh
         self.move_walls = move_walls
         self.step_start = None
         #: the carried rates hold those of the current state (set on a restart)
@@ -173,9 +172,7 @@ class KickDriftKick:
         back where the stable step reads them if the particles moved in memory)."""
         ev, n = self.evaluator, fluid.n_owned
         if not self.rates_valid:
-            if not halo_fresh:
-                self.refresh_halo(fluid)
-            ev.evaluate(fluid)
+            ev.evaluate(fluid, None if halo_fresh else self.start_refresh(fluid))
             stepping.keep_rates(n, ev.acc, ev.drho_dt, ev.mu_max, ev.state, fluid.step_rates)
             self.rates_valid = True
             self.rates_layout = fluid.layout
@@ -195,10 +192,10 @@ class KickDriftKick:
         pos_start, vel_start, rho_start, rates_start = start
         stepping.kick_drift(n, dt, pos_start, vel_start, rho_start, rates_start,
                             fluid.pos, fluid.vel, fluid.rho)
-        self.refresh_halo(fluid)
+        refresh = self.start_refresh(fluid)
         if self.move_walls is not None:
             self.move_walls(t + dt)
-        ev.evaluate(fluid)
+        ev.evaluate(fluid, refresh)
         stepping.kick(n, dt, vel_start, rho_start, rates_start, ev.acc, ev.drho_dt,
                       fluid.vel, fluid.rho)
         stepping.keep_rates(n, ev.acc, ev.drho_dt, ev.mu_max, ev.state, fluid.step_rates)
@@ -207,8 +204,7 @@ class KickDriftKick:
     def settle(self, fluid: ParticleSet) -> None:
         """Halos and the boundary's wall values for the current state (the
         carried rates are left as they are)."""
-        self.refresh_halo(fluid)
-        self.evaluator.evaluate(fluid)
+        self.evaluator.evaluate(fluid, self.start_refresh(fluid))
         self.rates_layout = None
 
     def undo_step(self, fluid: ParticleSet) -> None:

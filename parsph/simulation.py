@@ -148,7 +148,7 @@ class Simulation:
         self.wall_acceleration = scene.method.uses_wall_acceleration
         # a scene without moving walls never calls into wall motion
         self.stepper = make_stepper(case.time.scheme, self.evaluator, self.fluid,
-                                    refresh_halo=self.exchange.refresh,
+                                    start_refresh=self.exchange.start_refresh,
                                     move_walls=self._move_walls if self.walls_move else None)
         #: the scheme carries rates from step to step (they go into the snapshots)
         self.carries_rates = "step_rates" in self.fluid.FIELDS

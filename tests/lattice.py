@@ -27,7 +27,7 @@ def lattice_rates(pos, vel, rho, mass, kernel, h, eos, visc, flow, mode=FLUID_PA
     kern = records.Smoothing(kernel, h, 1.0 / h, normalisation_2d(h, kernel) / (h * h),
                              SUPPORT * h, 0.01 * h * h)
     state, pressure = np.empty((m, WIDTH)), np.empty(m)
-    pack_fluid(m, fluid.pos, fluid.vel, fluid.mass, fluid.rho, eos, state, pressure)
+    pack_fluid(0, m, fluid.pos, fluid.vel, fluid.mass, fluid.rho, eos, state, pressure)
     drho, acc, mu = np.zeros(m), np.zeros((m, 2)), np.zeros(m)
     pair_rates(m, state, state, near.count, near.table, kern, visc, flow, mode, False,
                drho, acc, mu)

@@ -43,11 +43,11 @@ def halo_exact(out):
     before = {name: getattr(f, name)[n:].copy() for name in f.FIELDS}
     # a whole step with the halo refresh switched off: every kernel runs, and
     # none may write a halo entry
-    refresh = sim.stepper.refresh_halo
-    sim.stepper.refresh_halo = lambda fluid: None
+    refresh = sim.stepper.start_refresh
+    sim.stepper.start_refresh = lambda fluid: None
     sim.stepper.start_step(f, halo_fresh=True)
     sim.stepper.finish_step(f, 1e-5)
-    sim.stepper.refresh_halo = refresh
+    sim.stepper.start_refresh = refresh
     for name in f.FIELDS:
         assert np.array_equal(getattr(f, name)[n:], before[name]), name
     # refreshing puts the owners' new values in

@@ -63,7 +63,7 @@ class DynamicWalls(LayeredWalls):
     def add_rates(self, fluid, ev) -> None:
         walls, rows = self.walls, self.wall_state
         n_walls = len(walls)
-        pack_fluid(n_walls, walls.pos, walls.vel, walls.mass, walls.rho, ev.eos, rows,
+        pack_fluid(0, n_walls, walls.pos, walls.vel, walls.mass, walls.rho, ev.eos, rows,
                    self.wall_p)
         # the walls' continuity equation, from their fluid neighbours (the
         # momentum sums of this pass are not used: walls move as prescribed)

@@ -25,14 +25,14 @@ WIDTH = 8
 
 
 @jit_parallel
-def pack_fluid(n, pos, vel, mass, rho, eos, state, pressure):
-    """Rows ``[0, n)`` of ``state`` and ``pressure`` from the Tait law
+def pack_fluid(start, stop, pos, vel, mass, rho, eos, state, pressure):
+    """Rows ``[start, stop)`` of ``state`` and ``pressure`` from the Tait law
     P = B ((rho / rho0)^gamma - 1), c = c0 (rho / rho0)^((gamma - 1) / 2);
     ``eos`` is a :class:`parsph.kernels.records.Tait`."""
     b = eos.b
     half = 0.5 * (eos.gamma - 1.0)
     inv_rho0 = 1.0 / eos.rho0
-    for i in prange(n):
+    for i in prange(start, stop):
         r = rho[i]
         ratio = r * inv_rho0
         p = b * (power(ratio, eos.gamma) - 1.0)

@@ -221,6 +221,10 @@ class Exchange:
     def refresh(self, fluid: ParticleSet) -> None:
         self.fluid_halo.refresh(fluid)
 
+    def start_refresh(self, fluid: ParticleSet):
+        """The fluid halo's refresh put in flight (:meth:`Halo.start_refresh`)."""
+        return self.fluid_halo.start_refresh(fluid)
+
     @property
     def comm_seconds(self) -> float:
         """Wall time in rebuilds (balance, migration, halo builds) and halo refreshes."""

@@ -41,18 +41,6 @@ class Halo:
         # a refresh's message buffers, sized at each build: out to each side, in from each
         self._buffers = tuple(np.empty((0, REFRESH_WIDTH)) for _ in range(4))
 
-    def _exchange(self, to_left: np.ndarray, to_right: np.ndarray, from_left: np.ndarray,
-                  from_right: np.ndarray) -> None:
-        """Send ``to_left`` left and ``to_right`` right while receiving into
-        ``from_left`` and ``from_right`` (all four messages in flight at once)."""
-        cart, dec = self.dec.cart, self.dec
-        from mpi4py import MPI
-        MPI.Request.Waitall([
-            cart.Irecv(from_left, source=dec.left, tag=11),
-            cart.Irecv(from_right, source=dec.right, tag=12),
-            cart.Isend(to_right, dest=dec.right, tag=11),
-            cart.Isend(to_left, dest=dec.left, tag=12)])
-
     def _exchange_rows(self, to_left: np.ndarray, to_right: np.ndarray):
         """Send rows left and right; receive the rows from each side, however
         many (each message is probed for its length, so no counts go first)."""
@@ -166,20 +154,52 @@ class Halo:
     def refresh(self, particles: ParticleSet) -> None:
         """Copy the owners' current positions, velocities and densities into the
         halo slots (the particles and their order are those of the last build)."""
+        pending = self.start_refresh(particles)
+        if pending is not None:
+            pending.finish()
+
+    def start_refresh(self, particles: ParticleSet):
+        """Put a refresh's messages in flight: the owners' current values go
+        out, the receives wait in the buffers. Returns the refresh to
+        ``finish()`` before the halo copies are read (None: nothing to copy,
+        no neighbour on either side). Owned values must not change until then."""
         if self.dec.isolated:   # no neighbour on either side: nothing to copy
-            return
+            return None
         if particles.layout != self.built_layout:
-            # the compiled copies below would write past arrays that changed size
+            # the compiled copies would write past arrays that changed size
             raise RuntimeError("halo refresh of particles added, removed or reordered "
                                "since the halo was built")
         started = time.perf_counter()
-        n = particles.n_owned
         to_left, to_right, from_left, from_right = self._buffers
-        pos, vel, rho = particles.pos, particles.vel, particles.rho
         # one message each way: rows of (x, y, vx, vy, rho)
-        gather_refresh(self.send_left, pos, vel, rho, to_left)
-        gather_refresh(self.send_right, pos, vel, rho, to_right)
-        self._exchange(to_left, to_right, from_left, from_right)
-        scatter_refresh(from_left, n, pos, vel, rho)
-        scatter_refresh(from_right, n + self.n_from_left, pos, vel, rho)
+        gather_refresh(self.send_left, particles.pos, particles.vel, particles.rho, to_left)
+        gather_refresh(self.send_right, particles.pos, particles.vel, particles.rho, to_right)
+        cart, dec = self.dec.cart, self.dec
+        requests = [cart.Irecv(from_left, source=dec.left, tag=11),
+                    cart.Irecv(from_right, source=dec.right, tag=12),
+                    cart.Isend(to_right, dest=dec.right, tag=11),
+                    cart.Isend(to_left, dest=dec.left, tag=12)]
         self.refresh_seconds += time.perf_counter() - started
+        return _Refresh(self, particles, requests)
+
+    def _finish_refresh(self, particles: ParticleSet, requests) -> None:
+        from mpi4py import MPI
+        started = time.perf_counter()
+        MPI.Request.Waitall(requests)
+        _, _, from_left, from_right = self._buffers
+        n = particles.n_owned
+        scatter_refresh(from_left, n, particles.pos, particles.vel, particles.rho)
+        scatter_refresh(from_right, n + self.n_from_left, particles.pos, particles.vel,
+                        particles.rho)
+        self.refresh_seconds += time.perf_counter() - started
+
+
+class _Refresh:
+    """A halo refresh in flight (:meth:`Halo.start_refresh`)."""
+
+    def __init__(self, halo: Halo, particles: ParticleSet, requests):
+        self.halo, self.particles, self.requests = halo, particles, requests
+
+    def finish(self) -> None:
+        """Wait for the messages and put the received values in the halo slots."""
+        self.halo._finish_refresh(self.particles, self.requests)
