@@ -10,6 +10,7 @@ one is due; progress.
 
 from __future__ import annotations
 
+import gc
 import math
 import os
 import signal
@@ -177,8 +178,16 @@ class Simulation:
     # ------------------------------------------------------------------ loop
     def run(self) -> Summary:
         self._begin()
-        while self.t < self.t_end * (1.0 - 1e-12):
-            self.advance()
+        # what exists now lives for the whole run: kept out of the collector's
+        # sight, the loop's collections look at the loop's own objects only (a
+        # full collection of everything took 55-83 ms here, a pause every other
+        # rank waits for; the loop's were 1.7 ms at most)
+        gc.freeze()
+        try:
+            while self.t < self.t_end * (1.0 - 1e-12):
+                self.advance()
+        finally:
+            gc.unfreeze()
         self.progress.close()
         if self.t != self.last_snapshot_time:
             self._write_snapshot()
