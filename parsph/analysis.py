@@ -140,10 +140,19 @@ def wall_lines(path, snapshot: dict = None):
     ends = np.asarray(walls.get("end", np.zeros((0, 2))), dtype=float).reshape(-1, 2)
     normals = np.asarray(walls.get("normal", np.zeros((0, 2))), dtype=float).reshape(-1, 2)
     names = [str(n) for n in np.atleast_1d(walls.get("name", []))]
-    if snapshot is not None and "wall_shift" in snapshot:
+    if snapshot is not None:
+        starts, ends = walls_at(starts, ends, snapshot)
+    return starts, ends, normals, names
+
+
+def walls_at(starts, ends, snapshot: dict):
+    """Wall lines as set up (``starts``, ``ends`` from :func:`wall_lines`) moved
+    to where they are in ``snapshot`` (its ``wall_shift``, present when walls
+    move): for many snapshots of one file without reading its walls again."""
+    if "wall_shift" in snapshot:
         shift = np.asarray(snapshot["wall_shift"]).reshape(-1, 2)
         starts, ends = starts + shift, ends + shift
-    return starts, ends, normals, names
+    return starts, ends
 
 
 def behind(pos: np.ndarray, starts, ends, normals, depth: float = 0.0) -> np.ndarray:

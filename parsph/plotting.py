@@ -2,6 +2,11 @@
 they are at each frame's time (used by scripts/plot_particles.py,
 scripts/animate.py and scripts/sloshing_figures.py). matplotlib is imported
 by the caller; nothing here runs during a simulation.
+
+Still frames draw the particles as scatter markers (:func:`draw_frame`);
+animations paint them into an RGBA raster the size of the axes' pixel box
+(:func:`particle_raster`) and copy that into the figure's pixels
+(:func:`paste_raster`), a few array operations per frame.
 """
 
 from __future__ import annotations
@@ -14,6 +19,8 @@ from .particles import Kind
 
 LABELS = {"pressure": "pressure (kPa)", "speed": "speed (m/s)", "density": "density (kg/m^3)"}
 SCALE = {"pressure": 1e-3, "speed": 1.0, "density": 1.0}
+#: grey level of the wall particles in every picture
+WALL_GREY = 0.7
 
 
 def field_values(snap: dict, color: str) -> np.ndarray:
@@ -83,7 +90,7 @@ def draw_frame(ax, path, snap: dict, color: str, vmin: float, vmax: float, exten
     # a marker about one particle spacing wide at this figure's scale
     width_pts = ax.get_window_extent().width * 72.0 / ax.figure.dpi
     size = max(0.05, (width_pts * dx / max(x1 - x0, 1e-12)) ** 2)
-    ax.scatter(pos[~fluid, 0], pos[~fluid, 1], s=size, c="0.7", marker="s", lw=0)
+    ax.scatter(pos[~fluid, 0], pos[~fluid, 1], s=size, c=str(WALL_GREY), marker="s", lw=0)
     starts, ends, _, _ = wall_lines(path, snap)
     for a, b in zip(starts, ends):
         ax.plot([a[0], b[0]], [a[1], b[1]], color="k", lw=0.8)
@@ -109,3 +116,102 @@ def update_frame(ax, path, snap: dict, color: str) -> None:
     starts, ends, _, _ = wall_lines(path, snap)
     for line, a, b in zip(ax.lines, starts, ends):
         line.set_data([a[0], b[0]], [a[1], b[1]])
+
+
+def square_pixels(dx: float, extent, width_px: int) -> int:
+    """Side in pixels of a particle's square on a raster ``width_px`` pixels
+    across ``extent``: the particle spacing ``dx`` in pixels rounded up (at
+    least 1), so that squares on a lattice of spacing dx leave no gaps, as
+    markers one spacing wide do (rounding 1.4 pixels down to 1 would leave
+    half the water white)."""
+    x0, x1 = extent[0], extent[1]
+    spacing = width_px * dx / max(x1 - x0, 1e-12)
+    # a spacing a hair above a whole number (rounding in the limits) is that number
+    return max(1, int(np.ceil(spacing - 1e-6)))
+
+
+def paint_squares(pos: np.ndarray, rgba: np.ndarray, extent, shape, side: int) -> np.ndarray:
+    """An RGBA uint8 image of ``shape`` (rows, columns) covering ``extent``
+    (x0, x1, y0, y1), row 0 at y0 (see :func:`paste_raster`), with a
+    square of ``side`` pixels centred on each point of ``pos`` in that point's
+    colour ``rgba`` (uint8, one row per point); transparent where nothing is.
+
+    Where squares overlap the later point wins (as markers drawn in order), so
+    pass the points to be on top last. Parts outside the image are cut off;
+    points with a non-finite position are left out.
+    """
+    rows, cols = shape
+    x0, x1, y0, y1 = extent
+    pos = np.asarray(pos, dtype=np.float64).reshape(-1, 2)
+    keep = np.flatnonzero(np.isfinite(pos).all(axis=1))
+    # pixel coordinates; the square's first pixel is the one whose centre is
+    # the first inside [p - side/2, p + side/2]
+    px = (pos[keep, 0] - x0) * (cols / max(x1 - x0, 1e-300))
+    py = (pos[keep, 1] - y0) * (rows / max(y1 - y0, 1e-300))
+    i0 = np.floor(px - 0.5 * side + 0.5).astype(np.int64)
+    j0 = np.floor(py - 0.5 * side + 0.5).astype(np.int64)
+    # each pixel belongs to the highest-index point whose square covers it: mark
+    # every point at its square's first pixel (on a grid padded by side - 1 so
+    # squares that start left of or below the image count), then take the
+    # largest mark in the side x side window behind each pixel, a row pass and
+    # a column pass
+    pad = side - 1
+    prow, pcol = rows + pad, cols + pad
+    i0 += pad
+    j0 += pad
+    ok = (i0 >= 0) & (i0 < pcol) & (j0 >= 0) & (j0 < prow)
+    # marks are index + 1, 0 where no point is
+    first = np.zeros(prow * pcol, dtype=np.int64)
+    np.maximum.at(first, j0[ok] * pcol + i0[ok], keep[ok] + 1)
+    first = first.reshape(prow, pcol)
+    across = first[:, pad:].copy()
+    for a in range(1, side):
+        np.maximum(across, first[:, pad - a:pcol - a], out=across)
+    owner = across[pad:].copy()
+    for b in range(1, side):
+        np.maximum(owner, across[pad - b:prow - b], out=owner)
+    palette = np.zeros((len(pos) + 1, 4), dtype=np.uint8)
+    palette[1:] = rgba
+    return np.take(palette, owner, axis=0)
+
+
+def particle_colours(snap: dict, color: str, cmap, norm):
+    """Positions and RGBA uint8 colours of a snapshot's particles for
+    :func:`paint_squares`: the walls first in grey, then the fluid coloured by
+    ``color`` through ``norm`` and ``cmap`` (the fluid drawn over the walls)."""
+    fluid = snap["kind"] == Kind.FLUID
+    pos = snap["position"]
+    grey = int(round(WALL_GREY * 255))
+    walls = np.empty((int((~fluid).sum()), 4), dtype=np.uint8)
+    walls[:] = (grey, grey, grey, 255)
+    water = cmap(norm(field_values(snap, color)), bytes=True)
+    return (np.concatenate([pos[~fluid], pos[fluid]]),
+            np.concatenate([walls, np.asarray(water, dtype=np.uint8).reshape(-1, 4)]))
+
+
+def particle_raster(snap: dict, color: str, cmap, norm, extent, shape, side: int) -> np.ndarray:
+    """One frame's particles as an RGBA image (see :func:`paint_squares` and
+    :func:`particle_colours`)."""
+    pos, rgba = particle_colours(snap, color, cmap, norm)
+    return paint_squares(pos, rgba, extent, shape, side)
+
+
+def paste_raster(pixels: np.ndarray, raster: np.ndarray, left: int, bottom: int) -> None:
+    """Copy the painted (non-transparent) pixels of ``raster`` (row 0 at the
+    bottom, as :func:`paint_squares` makes it) into ``pixels``, a figure's RGBA
+    buffer (row 0 at the top), the raster's bottom-left pixel at column
+    ``left`` and ``bottom`` rows above the buffer's bottom edge: a figure
+    pixel per raster pixel, no resampling. What falls outside is cut off."""
+    rows, cols = raster.shape[:2]
+    height, width = pixels.shape[:2]
+    # the raster's rows top down, and the buffer rows they land on
+    top = height - bottom - rows
+    r0, c0 = max(0, -top), max(0, -left)
+    r1, c1 = min(rows, height - top), min(cols, width - left)
+    if r0 >= r1 or c0 >= c1:
+        return
+    # whole pixels as 32-bit words: a transparent one is 0 in all four bytes
+    # (as paint_squares leaves it), a painted one has alpha > 0
+    src = np.ascontiguousarray(raster).view(np.uint32)[::-1, :, 0][r0:r1, c0:c1]
+    dst = pixels.view(np.uint32)[top + r0:top + r1, left + c0:left + c1, 0]
+    np.copyto(dst, src, where=src != 0)
