@@ -112,11 +112,20 @@ def displacement(first: dict, later: dict) -> np.ndarray:
 def surface_elevation(snapshot: dict, x: float, half_width: float, radius: float) -> float:
     """Free-surface height at ``x``: the top of the bulk fluid (see
     :func:`bulk_mask`) among particles within ``half_width`` of x, NaN if none."""
+    return surface_elevations(snapshot, [x], half_width, radius)[0]
+
+
+def surface_elevations(snapshot: dict, xs, half_width: float, radius: float) -> list:
+    """:func:`surface_elevation` at each of ``xs`` (floats), the bulk found once
+    for all of them."""
     fluid = snapshot["kind"] == FLUID
     pos = snapshot["position"][fluid]
     pos = pos[bulk_mask(pos, radius)]
-    near = np.abs(pos[:, 0] - x) < half_width
-    return float(pos[near, 1].max()) if near.any() else float("nan")
+    out = []
+    for x in xs:
+        near = np.abs(pos[:, 0] - x) < half_width
+        out.append(float(pos[near, 1].max()) if near.any() else float("nan"))
+    return out
 
 
 def wall_displacement(snapshot: dict, first: dict) -> np.ndarray:

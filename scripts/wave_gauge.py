@@ -16,7 +16,7 @@ import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 
-from parsph.analysis import surface_elevation, wall_displacement  # noqa: E402
+from parsph.analysis import surface_elevations, wall_displacement  # noqa: E402
 from parsph.io import read_attrs, read_snapshot, snapshot_names  # noqa: E402
 
 
@@ -26,10 +26,12 @@ def gauge_history(path, xs, moving=False):
     first = read_snapshot(path, names[0])
     times, rows = [], []
     for name in names:
-        snap = read_snapshot(path, name)
+        snap = first if name == names[0] else read_snapshot(path, name)
         shift = wall_displacement(snap, first)[0] if moving else 0.0
         times.append(float(snap["time"]))
-        rows.append([surface_elevation(snap, x + shift, par["dx"], 2.0 * par["h"]) for x in xs])
+        # the bulk of the water found once per snapshot, for all gauges
+        rows.append(surface_elevations(snap, [x + shift for x in xs], par["dx"],
+                                       2.0 * par["h"]))
     return np.array(times), np.array(rows)
 
 
