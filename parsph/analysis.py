@@ -112,11 +112,20 @@ def displacement(first: dict, later: dict) -> np.ndarray:
 def surface_elevation(snapshot: dict, x: float, half_width: float, radius: float) -> float:
     """Free-surface height at ``x``: the top of the bulk fluid (see
     :func:`bulk_mask`) among particles within ``half_width`` of x, NaN if none."""
+    return surface_elevations(snapshot, [x], half_width, radius)[0]
+
+
+def surface_elevations(snapshot: dict, xs, half_width: float, radius: float) -> list:
+    """:func:`surface_elevation` at each of ``xs`` (floats), the bulk found once
+    for all of them."""
     fluid = snapshot["kind"] == FLUID
     pos = snapshot["position"][fluid]
     pos = pos[bulk_mask(pos, radius)]
-    near = np.abs(pos[:, 0] - x) < half_width
-    return float(pos[near, 1].max()) if near.any() else float("nan")
+    out = []
+    for x in xs:
+        near = np.abs(pos[:, 0] - x) < half_width
+        out.append(float(pos[near, 1].max()) if near.any() else float("nan"))
+    return out
 
 
 def wall_displacement(snapshot: dict, first: dict) -> np.ndarray:
@@ -140,10 +149,19 @@ def wall_lines(path, snapshot: dict = None):
     ends = np.asarray(walls.get("end", np.zeros((0, 2))), dtype=float).reshape(-1, 2)
     normals = np.asarray(walls.get("normal", np.zeros((0, 2))), dtype=float).reshape(-1, 2)
     names = [str(n) for n in np.atleast_1d(walls.get("name", []))]
-    if snapshot is not None and "wall_shift" in snapshot:
+    if snapshot is not None:
+        starts, ends = walls_at(starts, ends, snapshot)
+    return starts, ends, normals, names
+
+
+def walls_at(starts, ends, snapshot: dict):
+    """Wall lines as set up (``starts``, ``ends`` from :func:`wall_lines`) moved
+    to where they are in ``snapshot`` (its ``wall_shift``, present when walls
+    move): for many snapshots of one file without reading its walls again."""
+    if "wall_shift" in snapshot:
         shift = np.asarray(snapshot["wall_shift"]).reshape(-1, 2)
         starts, ends = starts + shift, ends + shift
-    return starts, ends, normals, names
+    return starts, ends
 
 
 def behind(pos: np.ndarray, starts, ends, normals, depth: float = 0.0) -> np.ndarray:
