@@ -103,21 +103,6 @@ def draw_frame(ax, path, snap: dict, color: str, vmin: float, vmax: float, exten
     return sc
 
 
-def update_frame(ax, path, snap: dict, color: str) -> None:
-    """Move what :func:`draw_frame` drew on ``ax`` to ``snap`` (the same particles
-    and walls, axes and scale kept): far cheaper than drawing it again, for
-    animations."""
-    fluid = snap["kind"] == Kind.FLUID
-    pos = snap["position"]
-    walls_sc, fluid_sc = ax.collections[:2]
-    walls_sc.set_offsets(pos[~fluid])
-    fluid_sc.set_offsets(pos[fluid])
-    fluid_sc.set_array(field_values(snap, color))
-    starts, ends, _, _ = wall_lines(path, snap)
-    for line, a, b in zip(ax.lines, starts, ends):
-        line.set_data([a[0], b[0]], [a[1], b[1]])
-
-
 def square_pixels(dx: float, extent, width_px: int) -> int:
     """Side in pixels of a particle's square on a raster ``width_px`` pixels
     across ``extent``: the particle spacing ``dx`` in pixels rounded up (at
