@@ -52,11 +52,12 @@ class RateEvaluator:
         if self.boundary is not None:
             self.boundary.rebuild_lists(fluid)
 
-    def spatial_order(self, fluid: ParticleSet) -> np.ndarray:
-        """The owned particles' spatial order (a permutation), which a rebuild
-        puts them in so that neighbours sit close together in memory (the pair
-        loop then reads few cache lines per particle)."""
-        return self.fluid_list.spatial_order(fluid)
+    def spatial_order(self, pos: np.ndarray, ids: np.ndarray, n: int) -> np.ndarray:
+        """The spatial order (a permutation) of the first ``n`` particles at
+        ``pos`` with ``ids``, which a rebuild puts the owned fluid in so that
+        neighbours sit close together in memory (the pair loop then reads few
+        cache lines per particle)."""
+        return self.fluid_list.spatial_order(pos, ids, n)
 
     def buffers_for(self, fluid: ParticleSet) -> None:
         """Arrays sized for ``fluid``'s current particles."""

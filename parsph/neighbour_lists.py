@@ -66,11 +66,10 @@ class VerletList:
             self.table = np.empty((n, longest + 8), dtype=np.int32)
         self.builds += 1
 
-    def spatial_order(self, particles: ParticleSet) -> np.ndarray:
-        """A permutation of the owned particles by cell (row by row) and by id
-        within a cell, the order neighbours are visited in."""
-        n = particles.n_owned
-        return CellList(particles.pos, n, particles.ids, self.cell_size, self.origin).items
+    def spatial_order(self, pos: np.ndarray, ids: np.ndarray, n: int) -> np.ndarray:
+        """A permutation of the first ``n`` particles by cell (row by row) and
+        by id within a cell, the order neighbours are visited in."""
+        return CellList(pos, n, ids, self.cell_size, self.origin).items
 
 
 def linked_groups(pos: np.ndarray, radius: float) -> np.ndarray:

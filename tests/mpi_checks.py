@@ -145,14 +145,14 @@ def neighbour_migration(out):
         c.pos[:, 0] += shift
         return c
 
-    def by_id_descending(ps):
-        return np.argsort(-ps.ids[: ps.n_owned], kind="stable")
+    def by_id_descending(pos, ids, n):
+        return np.argsort(-ids[:n], kind="stable")
 
     a, b = moved_copy(), moved_copy()
     halo_a, halo_b = Halo(dec, width), Halo(dec, width)
     sent = halo_a.build_migrating(a, order=by_id_descending)
     assert sent == migrate(b, dec)
-    b.reorder_owned(by_id_descending(b))
+    b.reorder_owned(by_id_descending(b.pos, b.ids, b.n_owned))
     halo_b.build(b)
     assert COMM.allreduce(sent) > 0, "some particles crossed an edge"
     assert a.n_owned == b.n_owned and len(a) == len(b)

@@ -140,8 +140,9 @@ class Exchange:
 
     def rebuild(self, fluid: ParticleSet, walls: ParticleSet, walls_move: bool,
                 order=None, work=None) -> None:
-        """Rebalance if needed, migrate, put the owned fluid in ``order(fluid)``
-        (a permutation, e.g. the spatial order), and rebuild the halos. Fixed
+        """Rebalance if needed, migrate, put the owned fluid in the order
+        ``order(pos, ids, n_owned)`` gives (a permutation, e.g. the spatial
+        order), and rebuild the halos. Fixed
         walls keep their halo until the slabs move.
 
         The load of a rank is its owned fluid count times its cost per
@@ -189,7 +190,7 @@ class Exchange:
             if walls_changed:
                 self.migrated += migrate(walls, self.dec)
             if order is not None:
-                fluid.reorder_owned(order(fluid))
+                fluid.reorder_owned(order(fluid.pos, fluid.ids, fluid.n_owned))
             self.fluid_halo.build(fluid)
             if walls_changed:
                 self.wall_halo.build(walls)

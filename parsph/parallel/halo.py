@@ -71,17 +71,16 @@ class Halo:
         emigrants stay here as halo copies (the neighbour's new particles
         within ``width`` of the edge are its staying ones and these), after the
         copies received from that side; the neighbour sends the same particles
-        in the same order at each refresh. ``order(particles)``, if given, is a
-        permutation the owned particles are put in (halo copies stay), as
-        after :func:`.migrate`."""
+        in the same order at each refresh. ``order(pos, ids, n)``, if given,
+        gives the permutation the new owned particles are put in, as after
+        :func:`.migrate`; every field is then gathered once."""
         dec, width = self.dec, self.width
         n = particles.n_owned
         x = particles.pos[:n, 0]
         lower, upper = dec.lower, dec.upper
         to_left = np.flatnonzero(x < lower)
         to_right = np.flatnonzero(x >= upper)
-        staying = (x >= lower) & (x < upper)
-        stay = np.flatnonzero(staying)
+        stay = np.flatnonzero((x >= lower) & (x < upper))
         x_stay = x[stay]
         near_left = np.flatnonzero(x_stay < lower + width)     # positions within ``stay``
         near_right = np.flatnonzero(x_stay >= upper - width)
@@ -93,31 +92,38 @@ class Halo:
             header[0, 0] = len(going)
             messages.append(np.concatenate([header, message]))
         got_left, got_right = self._exchange_rows(*messages)
-        parts = []
-        for got in (got_left, got_right):
-            k = int(got[0, 0]) if len(got) else 0
-            parts.append((rows.unpack(particles, got[1:1 + k]),
-                          rows.unpack(particles, got[1 + k:])))
-        (in_left, halo_left), (in_right, halo_right) = parts
-        k_left, k_right = len(in_left["ids"]), len(in_right["ids"])
-        for f in particles.FIELDS:
-            arr = getattr(particles, f)
-            setattr(particles, f, np.concatenate([
-                arr[stay], in_left[f], in_right[f],                 # owned
-                halo_left[f], arr[to_left], halo_right[f], arr[to_right]]))   # halo
-        owned = len(stay) + k_left + k_right
-        particles.n_owned = owned
-        self.n_from_left = len(halo_left["ids"]) + len(to_left)
-        self.n_from_right = len(halo_right["ids"]) + len(to_right)
+        k_left = int(got_left[0, 0]) if len(got_left) else 0
+        k_right = int(got_right[0, 0]) if len(got_right) else 0
+        h_left = max(len(got_left) - 1 - k_left, 0)
+        h_right = max(len(got_right) - 1 - k_right, 0)
+        # every field comes from [this rank's owned rows, the rows received]:
+        # received = left (emigrants, halo), then right (emigrants, halo)
+        received = rows.unpack(particles, np.concatenate([got_left[1:], got_right[1:]]))
+        r_left, r_right = n, n + k_left + h_left   # where each side's rows start
+        owned_from = np.concatenate([stay, r_left + np.arange(k_left),
+                                     r_right + np.arange(k_right)])
+        halo_from = np.concatenate([r_left + k_left + np.arange(h_left), to_left,
+                                    r_right + k_right + np.arange(h_right), to_right])
+        owned = len(owned_from)
         send_left = np.concatenate([near_left, len(stay) + np.arange(k_left)])
         send_right = np.concatenate([near_right, len(stay) + k_left + np.arange(k_right)])
-        particles.layout += 1
         if order is not None:
-            permutation = order(particles)
-            particles.reorder_owned(permutation)
-            new_place = np.empty(owned, dtype=np.int64)   # where each owned particle went
+            # the order's permutation folded into the one gather below
+            pos = np.concatenate([particles.pos[:n], received["pos"]])[owned_from]
+            ids = np.concatenate([particles.ids[:n], received["ids"]])[owned_from]
+            permutation = order(pos, ids, owned)
+            owned_from = owned_from[permutation]
+            new_place = np.empty(owned, dtype=np.int64)   # where each owned particle goes
             new_place[permutation] = np.arange(owned)
             send_left, send_right = new_place[send_left], new_place[send_right]
+        taken = np.concatenate([owned_from, halo_from])
+        for f in particles.FIELDS:
+            source = np.concatenate([getattr(particles, f)[:n], received[f]])
+            setattr(particles, f, np.take(source, taken, axis=0))
+        particles.n_owned = owned
+        particles.layout += 1
+        self.n_from_left = h_left + len(to_left)
+        self.n_from_right = h_right + len(to_right)
         self.send_left, self.send_right = send_left, send_right
         self._built(particles)
         return len(to_left) + len(to_right)

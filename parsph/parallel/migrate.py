@@ -58,7 +58,7 @@ def migrate(particles: ParticleSet, decomposition) -> int:
                                                 moving[rank], moving[:, rank].copy()))
     for f in particles.FIELDS:
         arr = getattr(particles, f)
-        setattr(particles, f, np.concatenate([arr[stay], arrived[f]]))
+        setattr(particles, f, np.concatenate([np.take(arr, stay, axis=0), arrived[f]]))
     particles.n_owned = len(particles.ids)
     particles.layout += 1
     return len(go)

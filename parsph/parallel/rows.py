@@ -36,7 +36,7 @@ def pack(particles: ParticleSet, index: np.ndarray) -> np.ndarray:
     k = len(index)
     parts = []
     for _, arr, w in _layout(particles):
-        part = arr[index].reshape(k, w)
+        part = np.take(arr, index, axis=0).reshape(k, w)   # far faster than arr[index]
         parts.append(part.view(np.float64) if arr.dtype.itemsize == 8 else part)
     return np.concatenate(parts, axis=1, dtype=np.float64)
 
