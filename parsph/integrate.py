@@ -72,6 +72,31 @@ def make_stepper(scheme: str, evaluator: RateEvaluator, fluid: ParticleSet, star
     return PredictorCorrector(evaluator, start_refresh, move_walls)
 
 
+class StartState:
+    """Copies of the owned values a step starts from, in buffers kept from step
+    to step: a fresh copy of arrays this large pays for its memory's page
+    faults at every step (four arrays of 12 000 particles: 389 us fresh, 36 us
+    into kept buffers)."""
+
+    def __init__(self):
+        self.buffers = []
+
+    def copy(self, *arrays) -> tuple:
+        """Copies of ``arrays`` (views of the kept buffers, valid until the
+        next call)."""
+        if len(self.buffers) != len(arrays):
+            self.buffers = [np.empty((0,) + a.shape[1:], dtype=a.dtype) for a in arrays]
+        out = []
+        for k, a in enumerate(arrays):
+            buffer = self.buffers[k]
+            if len(buffer) < len(a) or buffer.shape[1:] != a.shape[1:]:
+                buffer = self.buffers[k] = np.empty((len(a),) + a.shape[1:], dtype=a.dtype)
+            view = buffer[: len(a)]
+            np.copyto(view, a)
+            out.append(view)
+        return tuple(out)
+
+
 def restore_owned(fluid: ParticleSet, pos, vel, rho) -> None:
     """Put the owned fluid's state back to a step's start (nothing may have been
     added or removed since)."""
@@ -96,6 +121,7 @@ class PredictorCorrector:
         self.start_refresh = start_refresh
         self.move_walls = move_walls
         self.step_start = None
+        self.start_state = StartState()
 
     def start_step(self, fluid: ParticleSet, halo_fresh: bool = False) -> None:
         """Rates at t^n (they also set the step length); the caller has put any
@@ -107,10 +133,8 @@ class PredictorCorrector:
         """Predict, re-evaluate at the half step (walls where they are then), correct."""
         n = fluid.n_owned
         ev = self.evaluator
-        pos_start = fluid.pos[:n].copy()
-        vel_start = fluid.vel[:n].copy()
-        rho_start = fluid.rho[:n].copy()
-        self.step_start = (pos_start, vel_start, rho_start)
+        self.step_start = self.start_state.copy(fluid.pos[:n], fluid.vel[:n], fluid.rho[:n])
+        pos_start, vel_start, rho_start = self.step_start
         stepping.predict(n, 0.5 * dt, pos_start, vel_start, rho_start, ev.acc, ev.drho_dt,
                          fluid.pos, fluid.vel, fluid.rho)
         if self.boundary is not None:
@@ -159,6 +183,7 @@ class KickDriftKick:
         self.start_refresh = start_refresh
         self.move_walls = move_walls
         self.step_start = None
+        self.start_state = StartState()
         #: the carried rates hold those of the current state (set on a restart)
         self.rates_valid = False
         #: ``fluid.layout`` when the evaluator's arrays last held the carried rates
@@ -186,10 +211,9 @@ class KickDriftKick:
         """Kick and drift, evaluate at t^(n+1) (walls where they are then), kick."""
         n = fluid.n_owned
         ev = self.evaluator
-        start = (fluid.pos[:n].copy(), fluid.vel[:n].copy(), fluid.rho[:n].copy(),
-                 fluid.step_rates[:n].copy())
-        self.step_start = start
-        pos_start, vel_start, rho_start, rates_start = start
+        self.step_start = self.start_state.copy(fluid.pos[:n], fluid.vel[:n], fluid.rho[:n],
+                                                fluid.step_rates[:n])
+        pos_start, vel_start, rho_start, rates_start = self.step_start
         stepping.kick_drift(n, dt, pos_start, vel_start, rho_start, rates_start,
                             fluid.pos, fluid.vel, fluid.rho)
         refresh = self.start_refresh(fluid)
