@@ -55,5 +55,13 @@ HDF5_MPI=ON HDF5_DIR=$HDF5_DIR build_wheel h5py 'h5py>=3.10'
 
 $PIP install -q --no-deps --no-build-isolation -e .
 "$VENV/bin/python" -c "import h5py; assert h5py.get_config().mpi, 'h5py was built without MPI'"
+# The main job's kernels compiled into numba's cache (parsph/kernels/__pycache__)
+# by a tiny run of its case on 2 ranks, so that the first `make run` loads them
+# instead of compiling them (about 8 s).
+WARM=$(mktemp -d)
+"$VENV/bin/python" -m parsph.launch -n 2 cases/sloshing.yaml --set particles.dx=0.05 \
+    --set time.end=0.001 --set output.progress=false --output "$WARM/warm.h5" >/dev/null \
+    || echo "setup: the kernels' warm-up run failed; they will compile on first use"
+rm -rf "$WARM"
 echo "$STAMP_KEY" > "$STAMP"
 echo "setup: done ($VENV)"
