@@ -16,10 +16,10 @@ machine's speed drifts by tens of percent over minutes; a pair run back to
 back does not), then the median efficiency is given.
 
 With ``--ceiling`` each pair also gets two independent serial runs at once,
-one pinned to each of cores 0 and 1 (``taskset``): ``ceiling`` = serial time alone / the slower of the
-two. Two ranks wait for each other at every step, so they can go no faster
-than the slower of two processes that share the machine: the efficiency
-this machine allows at that moment. ``of_ceiling`` = efficiency / ceiling.
+one pinned to each of cores 0 and 1 (``taskset``): ``ceiling`` = serial
+time alone / the slower of the two. Two ranks wait for each other at every
+step, so they can go no faster than the slower of two processes that share
+the machine: the efficiency this machine allows at that moment. ``of_ceiling`` = efficiency / ceiling.
 Runs are started through :mod:`parsph.launch` (Open MPI's settings as root included).
 """
 

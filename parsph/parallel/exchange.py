@@ -179,8 +179,9 @@ class Exchange:
         # every particle is still in its slab or a neighbour one, and not within
         # a halo width of that one's far edge
         wide = max(self.fluid_halo.width, self.wall_halo.width) + self.moved
-        nearby = not rebalance and self.walls_ready and self.dec.narrowest_slab() > wide
-        if nearby and not self.dec.isolated:
+        nearby = (not rebalance and self.walls_ready and not self.dec.isolated
+                  and self.dec.narrowest_slab() > wide)
+        if nearby:
             self.builds_migrating += 1
             self.migrated += self.fluid_halo.build_migrating(fluid, order)
             if walls_changed:

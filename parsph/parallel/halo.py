@@ -107,19 +107,19 @@ class Halo:
         owned = len(owned_from)
         send_left = np.concatenate([near_left, len(stay) + np.arange(k_left)])
         send_right = np.concatenate([near_right, len(stay) + k_left + np.arange(k_right)])
+        sources = {f: np.concatenate([getattr(particles, f)[:n], received[f]])
+                   for f in particles.FIELDS}
         if order is not None:
             # the order's permutation folded into the one gather below
-            pos = np.concatenate([particles.pos[:n], received["pos"]])[owned_from]
-            ids = np.concatenate([particles.ids[:n], received["ids"]])[owned_from]
-            permutation = order(pos, ids, owned)
+            permutation = order(np.take(sources["pos"], owned_from, axis=0),
+                                np.take(sources["ids"], owned_from), owned)
             owned_from = owned_from[permutation]
             new_place = np.empty(owned, dtype=np.int64)   # where each owned particle goes
             new_place[permutation] = np.arange(owned)
             send_left, send_right = new_place[send_left], new_place[send_right]
         taken = np.concatenate([owned_from, halo_from])
         for f in particles.FIELDS:
-            source = np.concatenate([getattr(particles, f)[:n], received[f]])
-            setattr(particles, f, np.take(source, taken, axis=0))
+            setattr(particles, f, np.take(sources[f], taken, axis=0))
         particles.n_owned = owned
         particles.layout += 1
         self.n_from_left = h_left + len(to_left)
