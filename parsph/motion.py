@@ -101,6 +101,18 @@ def move_walls(walls, motions, t: float, with_acceleration: bool) -> None:
             walls.acc[mine] = motion.acceleration(t)
 
 
-def fastest_wall(motions, t: float) -> float:
-    """Largest speed of any wall motion at t, m/s (0 without motions)."""
-    return max((float(np.linalg.norm(m.velocity(t))) for m in motions), default=0.0)
+def fastest_wall(motions, t: float, frame_velocity=(0.0, 0.0)) -> float:
+    """Largest speed of any wall motion at t relative to a frame moving at
+    ``frame_velocity``, m/s (0 without motions)."""
+    return max((float(np.linalg.norm(m.velocity(t) - frame_velocity)) for m in motions),
+               default=0.0)
+
+
+def common_motion(lines):
+    """The motion every wall of ``lines`` (:class:`parsph.scene.WallLines`) moves
+    with (the sloshing tank's), or None when some wall is fixed or walls move
+    differently: the frame in which the neighbour lists measure displacements."""
+    kinds = set(int(k) for k in lines.motion)
+    if len(kinds) != 1 or min(kinds) < 0:
+        return None
+    return lines.motions[kinds.pop()]

@@ -27,7 +27,7 @@ from .integrate import initial_dt_limit, make_stepper, next_on_grid, stable_dt
 from .io import SnapshotWriter, parallel_hdf5_available, read_probes
 from .kernels import budgets
 from .log import rank_zero
-from .motion import fastest_wall, move_walls
+from .motion import common_motion, fastest_wall, move_walls
 from .parallel.exchange import Exchange
 from .parallel.reduce import combine, largest, smallest, total
 from .particles import Kind, ParticleSet
@@ -144,6 +144,12 @@ class Simulation:
         self.probes = Probes(case.probes, par, self.comm,
                              dict(zip(case.motions, self.lines.motions)))
         self.walls_move = self.lines.any_moving
+        #: the motion all walls ride (a sloshing tank), in whose frame the lists
+        #: measure displacements, and its displacement when they were last built
+        self.frame_motion = common_motion(self.lines) if len(self.lines) else None
+        self.frame_at_build = np.zeros(2)
+        #: the time of the last neighbour-list build
+        self.build_time = 0.0
         # fixed walls whose written fields never change go once into /fixed
         self.fixed_walls_once = not scene.method.wall_fields_vary
         self.wall_acceleration = scene.method.uses_wall_acceleration
@@ -201,8 +207,7 @@ class Simulation:
         if self.next_measures is not None:   # reduced with the last step's checks
             rebuilt = self.exchange.due(self.next_measures, self.dt)
         else:
-            rebuilt = self.exchange.rebuild_due(self.fluid, self.dt, self.walls if self.walls_move
-                                                else None, fastest_wall(self.lines.motions, self.t))
+            rebuilt = self.exchange.rebuild_due(self.fluid, self.dt, *self._list_motion(self.t))
         self.next_measures = None
         if rebuilt:
             self._rebuild()
@@ -340,6 +345,12 @@ class Simulation:
         if self.walls_move:
             self._move_walls(self.t)
         self.exchange.layout_changed = bool(a["layout_changed"])
+        if "build_time" in a:
+            self._built_at(float(a["build_time"]))
+        elif self.frame_motion is not None:
+            # a file from before the lists measured in the walls' frame: the
+            # frame's displacement since that build is not known, rebuild first
+            self.exchange.layout_changed = True
         if not self.append and self.rank == 0:
             copy_start(r.path, self.path, r.name, cfg.to_yaml(self.case))
         self.comm.Barrier()
@@ -376,6 +387,25 @@ class Simulation:
                               order=ev.spatial_order,
                               work=(ev.seconds, ev.units, ev.evaluations))
         self.evaluator.rebuild_lists(self.fluid)
+        self._built_at(self.t)
+
+    def _built_at(self, t: float) -> None:
+        self.build_time = t
+        if self.frame_motion is not None:
+            self.frame_at_build = self.frame_motion.displacement(t)
+
+    def _list_motion(self, t: float):
+        """What the neighbour-list measures take besides the fluid at t
+        (:meth:`Exchange.measures`): the moving walls (or None), their fastest
+        speed and the frame of the motion all walls ride (or None)."""
+        if not self.walls_move:
+            return None, 0.0, None
+        motions = self.lines.motions
+        if self.frame_motion is None:
+            return self.walls, fastest_wall(motions, t), None
+        velocity = self.frame_motion.velocity(t)
+        frame = (self.frame_motion.displacement(t) - self.frame_at_build, velocity)
+        return self.walls, (fastest_wall(motions, t), fastest_wall(motions, t, velocity)), frame
 
     # ------------------------------------------------------------------ budgets and output
     def budget(self) -> dict:
@@ -452,6 +482,7 @@ class Simulation:
                      dt_last=self.dt, next_output=self.next_output,
                      output_interval=self.interval,
                      layout_changed=int(self.exchange.layout_changed),
+                     build_time=self.build_time,
                      dt_min=s.dt_min, dt_max=s.dt_max, fixed_ratio=self.fixed_ratio)
         if self.walls_move:
             attrs["wall_shift"] = self.lines.shifts(self.t)
@@ -498,8 +529,7 @@ class Simulation:
                 out_mass = float(f.mass[:n][~keep].sum())
         if self.walls_move:   # where the next step starts them
             self._move_walls(self.t)
-        measures = self.exchange.measures(f, self.walls if self.walls_move else None,
-                                          fastest_wall(self.lines.motions, self.t))
+        measures = self.exchange.measures(f, *self._list_motion(self.t))
         ahead = self.carries_rates and self.fixed_dt is None
         sums, maxima, smallest_dt = combine(
             self.comm, sums=[finding is not None, out_local, out_mass, *self.signals],

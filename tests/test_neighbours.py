@@ -113,6 +113,77 @@ def test_rebuild_due_at_half_the_skin():
     assert dom.rebuild_due(ps, 1e-4)
 
 
+def test_rebuild_due_measured_in_the_walls_frame():
+    # water and walls that sway together (a tank) cannot part a pair by their
+    # common displacement: measured against it, only motion relative to the
+    # tank counts, and the lists built before still hold every pair in reach
+    from mpi4py import MPI
+    from parsph.parallel.exchange import Exchange
+    rng = np.random.default_rng(2)
+    radius, skin = 0.02, 0.004
+    start = rng.uniform(0, 0.1, size=(300, 2))
+    wall_start = np.column_stack([np.linspace(-0.01, 0.11, 60), np.full(60, -0.005)])
+    ps, walls = particle_set(start.copy()), particle_set(wall_start.copy(), first_id=300)
+    dom = Exchange(MPI.COMM_WORLD, fluid_halo=radius + skin, wall_halo=radius + skin,
+                   skin=skin, rebalance_threshold=0.1, log=lambda *a: None)
+    dom.distribute(ps, walls)
+    dom.rebuild(ps, walls, walls_move=True)
+    fluid_list = VerletList(radius, skin, True, (-1.0, -1.0), radius)
+    wall_list = VerletList(radius, skin, False, (-1.0, -1.0), radius)
+    fluid_list.build(ps, ps)
+    wall_list.build(ps, walls)
+    shift = np.array([0.05, 0.01])           # 25 skins, in the fixed frame
+    angle = rng.uniform(0, 2 * np.pi, 300)   # and each particle 0.0019 < skin / 2 relative
+    ps.pos[:] = start + shift + 0.0019 * np.column_stack([np.cos(angle), np.sin(angle)])
+    walls.pos[:] = wall_start + shift
+    tank_velocity = np.array([0.3, 0.0])
+    ps.vel[:] = tank_velocity
+    frame = (shift, tank_velocity)
+    assert dom.rebuild_due(ps, 1e-4, walls, 0.3)                  # the fixed frame's view
+    assert not dom.rebuild_due(ps, 1e-4, walls, (0.3, 0.0), frame)
+    # the slabs do not move with the frame: the bound on the displacement in
+    # the fixed frame covers the common one
+    assert dom.moved >= np.sqrt(((ps.pos - start) ** 2).sum(axis=1)).max()
+    within = {(int(i), int(j)) for i, j in neighbours_bruteforce(ps.pos, 300, ps.pos, 300,
+                                                                radius) if i != j}
+    assert len(within) > 1000 and within <= listed_pairs(fluid_list, 300)
+    near_walls = {(int(i), int(j)) for i, j in neighbours_bruteforce(ps.pos, 300, walls.pos,
+                                                                    60, radius)}
+    assert len(near_walls) > 50 and near_walls <= listed_pairs(wall_list, 300)
+    ps.vel[7] = tank_velocity + (10.0, 0.0)   # one more step at 10 m/s past the tank: due
+    assert dom.rebuild_due(ps, 1e-4, walls, (0.3, 0.0), frame)
+    ps.vel[7] = tank_velocity
+    ps.pos[7] = start[7] + shift + (0.0021, 0.0)   # past half the skin from the tank
+    assert dom.rebuild_due(ps, 1e-4, walls, (0.3, 0.0), frame)
+    ps.pos[7] = start[7] + shift
+    walls.pos[3] += (0.0021, 0.0)                  # a wall particle left its wall's motion
+    assert dom.rebuild_due(ps, 1e-4, walls, (0.3, 0.0), frame)
+    # water that stays while its tank moves a little: the fixed frame's view
+    # holds (0.0019 m at most) where the tank's does not (up to 0.0034 m)
+    small = np.array([0.0015, 0.0])
+    ps.pos[:] = start + 0.0019 * np.column_stack([np.cos(angle), np.sin(angle)])
+    ps.vel[:] = 0.0
+    walls.pos[:] = wall_start + small
+    assert not dom.rebuild_due(ps, 1e-4, walls, (0.0, 0.0), (small, np.zeros(2)))
+    walls.pos[:] = wall_start + 2 * small        # now neither view holds
+    assert dom.rebuild_due(ps, 1e-4, walls, (0.0, 0.0), (2 * small, np.zeros(2)))
+
+
+def test_frame_of_the_lists_is_the_motion_all_walls_ride():
+    from parsph.config import load_case
+    from parsph.motion import common_motion
+    from parsph.scene import build_scene
+    from conftest import CASES
+    for name, frame in (("sloshing", "tank"), ("dam_break", None), ("wave_maker", None)):
+        lines = build_scene(load_case(CASES / f"{name}.yaml")).lines
+        motion = common_motion(lines)
+        if frame is None:
+            assert motion is None, name
+        else:
+            assert motion is lines.motions[int(lines.motion[0])], name
+            assert (lines.motion == lines.motion[0]).all() and lines.motion[0] >= 0
+
+
 @pytest.mark.parametrize("offset", [(-5.0, 0.0), (5.0, 0.0), (0.0, 5.0), (0.0, -5.0),
                                     (5.0, 5.0), (-5.0, -5.0), (0.35, 0.0)])
 def test_queries_outside_the_source_grid(offset):

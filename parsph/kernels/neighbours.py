@@ -56,20 +56,29 @@ def build_lists(pos_q, n_q, ids_q, pos_s, ids_s, grid, radius, skip_same_id, cou
 
 
 @jit
-def max_displacement2(pos, pos_ref, n):
-    """Largest squared displacement of ``pos[:n]`` from ``pos_ref[:n]``."""
-    m = 0.0
+def displacement_measures(pos, pos_ref, vel, n, shift_x, shift_y, frame_vx, frame_vy, out):
+    """Raise ``out`` to the largest, over i < n, of: [0] the squared displacement
+    of ``pos[i]`` from ``pos_ref[i]``, [1] the squared speed ``vel[i]``, and [2],
+    [3] the same relative to a frame that moved by ``shift`` and moves at
+    ``frame_v`` (with both 0, [2], [3] equal [0], [1] bit for bit)."""
+    d0 = out[0]
+    v0 = out[1]
+    d1 = out[2]
+    v1 = out[3]
     for i in range(n):
         dx = pos[i, 0] - pos_ref[i, 0]
         dy = pos[i, 1] - pos_ref[i, 1]
-        m = max(m, dx * dx + dy * dy)
-    return m
-
-
-@jit
-def max_speed2(vel, n):
-    """Largest squared speed of ``vel[:n]``."""
-    m = 0.0
-    for i in range(n):
-        m = max(m, vel[i, 0] * vel[i, 0] + vel[i, 1] * vel[i, 1])
-    return m
+        d0 = max(d0, dx * dx + dy * dy)
+        ux = vel[i, 0]
+        uy = vel[i, 1]
+        v0 = max(v0, ux * ux + uy * uy)
+        dx -= shift_x
+        dy -= shift_y
+        d1 = max(d1, dx * dx + dy * dy)
+        ux -= frame_vx
+        uy -= frame_vy
+        v1 = max(v1, ux * ux + uy * uy)
+    out[0] = d0
+    out[1] = v0
+    out[2] = d1
+    out[3] = v1

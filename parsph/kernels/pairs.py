@@ -69,18 +69,19 @@ def pair_rates(n_owned, own, other, count, table, kern, visc, flow, mode, no_ten
     WALL_PAIRS they are added to.
 
     Two passes per particle, so that the arithmetic vectorises: the listed
-    neighbours within 2h are copied, in list order, into contiguous scratch
-    columns (one scratch per block of particles; the copy skips the skin's
-    pairs without a branch), then one loop over those columns takes the pair
-    terms and their sums, which ``jit_simd`` lets the compiler split over SIMD
-    lanes. The lanes and their
-    order depend on the list alone, so every rank sums a particle alike.
+    neighbours are copied, in list order, into contiguous scratch columns (one
+    scratch per block of particles), then one loop over those columns takes
+    the pair terms and their sums, which ``jit_simd`` lets the compiler split
+    over SIMD lanes. The lanes and their order depend on the list alone, so
+    every rank sums a particle alike. The skin's pairs (listed, but beyond 2h)
+    add exact zeros: copying every listed neighbour without a test was 5-10%
+    faster than keeping only those within 2h, though the loop then takes a
+    third more terms (sloshing tank at dx = 2.5 mm, one core).
     """
     h = kern.h
     eta2 = kern.eta2
     inv_h = kern.inv_h
     grad_norm = kern.grad_norm
-    reach2 = 4.0 * h * h   # (2h)^2: the kernels' support
     wendland = kern.kind == WENDLAND_C2
     adding = mode == WALL_PAIRS
     diffusion = 0.0 if adding else flow.diffusion
@@ -109,20 +110,20 @@ def pair_rates(n_owned, own, other, count, table, kern, visc, flow, mode, no_ten
             if no_tension:
                 pi_term = max(pi_term, 0.0)
             ci = own[i, SOUND]
-            k = 0
-            for a in range(count[i]):
+            # every listed neighbour, the skin's pairs too: beyond 2h the kernel
+            # gradient f is exactly 0 and so is every term they add; keeping
+            # only those within 2h made each copy wait on the last one's test
+            k = count[i]
+            for a in range(k):
                 j = table[i, a]
-                dx = xi - other[j, X]
-                dy = yi - other[j, Y]
-                s[_DX, k] = dx
-                s[_DY, k] = dy
-                s[_DVX, k] = uxi - other[j, VX]
-                s[_DVY, k] = uyi - other[j, VY]
-                s[_MJ, k] = other[j, MASS]
-                s[_RHOJ, k] = other[j, RHO]
-                s[_PJ, k] = other[j, P_RHO2]
-                s[_CJ, k] = other[j, SOUND]
-                k += dx * dx + dy * dy < reach2   # kept only within 2h
+                s[_DX, a] = xi - other[j, X]
+                s[_DY, a] = yi - other[j, Y]
+                s[_DVX, a] = uxi - other[j, VX]
+                s[_DVY, a] = uyi - other[j, VY]
+                s[_MJ, a] = other[j, MASS]
+                s[_RHOJ, a] = other[j, RHO]
+                s[_PJ, a] = other[j, P_RHO2]
+                s[_CJ, a] = other[j, SOUND]
             sum_rho = 0.0
             sum_diff = 0.0
             ax = 0.0
@@ -133,7 +134,7 @@ def pair_rates(n_owned, own, other, count, table, kern, visc, flow, mode, no_ten
                 dy = s[_DY, a]
                 r2 = dx * dx + dy * dy
                 q = math.sqrt(r2) * inv_h
-                # grad_i W_ij = f r_ij (f = 0 at q = 2 exactly)
+                # grad_i W_ij = f r_ij (f = 0 from q = 2 on: the skin adds nothing)
                 t = max(2.0 - q, 0.0)
                 if wendland:
                     t2 = 0.5 * t

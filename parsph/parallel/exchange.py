@@ -86,40 +86,66 @@ class Exchange:
 
     # ------------------------------------------------------------------ rebuilds
     def rebuild_due(self, fluid: ParticleSet, dt_next: float, moving_walls=None,
-                    wall_speed: float = 0.0) -> bool:
+                    wall_speed=0.0, frame=None) -> bool:
         """Global: could a listed pair be missed before the end of the next step?
-        The largest displacement and the largest speed are reduced over all
-        ranks separately, so the answer is that of a serial run. With
+        The largest displacements and speeds are reduced over all ranks
+        separately, so the answer is that of a serial run. With
         ``moving_walls``, their displacement and speed count too (a fluid-wall
-        pair is safe while neither moved more than half the skin)."""
-        local = self.measures(fluid, moving_walls, wall_speed)
+        pair is safe while neither moved more than half the skin); ``frame``:
+        see :meth:`measures`."""
+        local = self.measures(fluid, moving_walls, wall_speed, frame)
         self.dec.cart.Allreduce(self.MPI.IN_PLACE, local, op=self.MPI.MAX)
         return self.due(local, dt_next)
 
-    def measures(self, fluid: ParticleSet, moving_walls=None, wall_speed: float = 0.0):
+    def measures(self, fluid: ParticleSet, moving_walls=None, wall_speed=0.0, frame=None):
         """This rank's [layout changed, largest displacement since the last
-        build, largest speed] (fluid, and ``moving_walls`` if given), whose
-        maxima over ranks :meth:`due` decides on."""
-        n = fluid.n_owned
+        build, largest speed, the same two in ``frame``, the frame's
+        displacement since the last build] (fluid, and ``moving_walls`` if
+        given), whose maxima over ranks :meth:`due` decides on.
+
+        ``frame``: (displacement since the last build, velocity) of a frame that
+        every wall moves with (the sloshing tank), or None. A pair is missed
+        only if its two particles moved apart by more than the skin, and
+        |d_i - d_j| <= |d_i - D| + |d_j - D| for any common D: the lists hold
+        while every particle is within half the skin of where the last build
+        found it, or of that place moved by the frame's D. Water that sways
+        with its tank is then not counted as moving; water that runs against
+        it is, in the fixed frame. ``wall_speed``: the walls' fastest speed,
+        or (fixed frame, frame) when a frame is given."""
         if self.layout_changed or self.pos_at_build is None:
-            return np.array([1.0, 0.0, 0.0])
-        moved = speed = 0.0
-        if n:
-            moved = math.sqrt(neighbours.max_displacement2(fluid.pos, self.pos_at_build, n))
-            speed = math.sqrt(neighbours.max_speed2(fluid.vel, n))
+            return np.array([1.0, 0.0, 0.0, 0.0, 0.0, 0.0])
+        (sx, sy), (ux, uy) = frame if frame is not None else ((0.0, 0.0), (0.0, 0.0))
+        fixed_speed, frame_speed = wall_speed if frame is not None else (wall_speed,) * 2
+        largest = np.zeros(4)   # squared: displacement, speed; the same in the frame
+        neighbours.displacement_measures(fluid.pos, self.pos_at_build, fluid.vel,
+                                         fluid.n_owned, sx, sy, ux, uy, largest)
+        out = np.zeros(6)
+        out[1:5] = np.sqrt(largest)
         if moving_walls is not None and len(moving_walls):
-            moved = max(moved, math.sqrt(neighbours.max_displacement2(
-                moving_walls.pos, self.walls_at_build, len(moving_walls))))
-            speed = max(speed, wall_speed)
-        return np.array([0.0, moved, speed])
+            walls = np.zeros(4)
+            neighbours.displacement_measures(moving_walls.pos, self.walls_at_build,
+                                             moving_walls.vel, len(moving_walls), sx, sy,
+                                             ux, uy, walls)
+            out[1] = max(out[1], math.sqrt(walls[0]))
+            out[3] = max(out[3], math.sqrt(walls[2]))
+            out[2] = max(out[2], fixed_speed)
+            out[4] = max(out[4], frame_speed)
+        out[5] = math.hypot(sx, sy)
+        return out
 
     def due(self, largest, dt_next: float) -> bool:
         """The rebuild decision from the maxima over ranks of :meth:`measures`
         (taken since: particles added or removed after them count too)."""
-        # how far any particle can be from where the last build found it
-        self.moved = math.inf if self.layout_changed or largest[0] > 0.0 else float(largest[1])
-        return bool(self.layout_changed or largest[0] > 0.0
-                    or largest[1] + 1.5 * largest[2] * dt_next > 0.5 * self.skin)
+        if self.layout_changed or largest[0] > 0.0:
+            self.moved = math.inf
+            return True
+        _, moved, speed, frame_moved, frame_speed, shift = (float(v) for v in largest)
+        # how far any particle can be from where the last build found it, in
+        # the fixed frame (the slabs do not move with the frame)
+        self.moved = min(moved, frame_moved + shift)
+        half = 0.5 * self.skin
+        return (moved + 1.5 * speed * dt_next > half
+                and frame_moved + 1.5 * frame_speed * dt_next > half)
 
     def _measure_cost(self, seconds: float, units: float, evaluations: int) -> None:
         """Update this rank's cost (seconds per particle-evaluation) from the
