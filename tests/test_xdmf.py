@@ -6,6 +6,7 @@ import pytest
 
 from conftest import CASES, ROOT, run_cli
 from parsph.io import read_snapshot, read_times, snapshot_names
+from parsph.io.xdmf import read_entries, read_fixed, xdmf_text
 
 vtk = pytest.importorskip("vtk")
 from vtk.util.numpy_support import vtk_to_numpy  # noqa: E402
@@ -82,6 +83,10 @@ def test_every_run_writes_an_index_paraview_reads(tmp_path):
     assert r.returncode == 0, r.stderr
     assert len(read_with_vtk(tmp_path / "db.xdmf")) == len(snapshot_names(out)) == 9
     check_against_h5(out, tmp_path / "db.xdmf", fixed_apart=True)
+    # the run adds one grid per snapshot to those it keeps (the continued run
+    # remade the first six from the file): the same text as made from scratch
+    assert (tmp_path / "db.xdmf").read_text() == xdmf_text(
+        "db.h5", read_entries(out), read_fixed(out))
     # the readers put the fixed walls back into every snapshot
     assert (read_snapshot(out, -1)["kind"] == 1).sum() == (read_snapshot(out, 0)["kind"] == 1).sum() > 0
 

@@ -101,6 +101,7 @@ class SnapshotWriter:
         #: what the XDMF index lists (kept here, so that it is written without
         #: opening the file while other ranks may be writing it)
         self.entries = []
+        self.grids = []   # the entries' grids in the index, each made once
         self.fixed = {}   # {field: (shape, dtype)} of /fixed, for the index
         if append_after is not None:
             self.count = append_after + 1
@@ -108,6 +109,8 @@ class SnapshotWriter:
                 self.entries = [e for e in xdmf.read_entries(self.path)
                                 if int(e[0]) <= append_after]
                 self.fixed = xdmf.read_fixed(self.path)
+                self.grids = [xdmf.snapshot_grid(Path(self.path).name, e)
+                              for e in self.entries]
             comm.Barrier()
             with self._open("a") as f:
                 if f is not None:
@@ -153,7 +156,9 @@ class SnapshotWriter:
                 shapes = {k: ((total,) + np.shape(fields[k])[1:], np.asarray(fields[k]).dtype)
                           for k in fields}
                 self.entries.append(xdmf.entry(name.split("/")[-1], time, shapes))
-                xdmf.write_xdmf(self.path, entries=self.entries, fixed=self.fixed)
+                self.grids.append(xdmf.snapshot_grid(Path(self.path).name, self.entries[-1]))
+                xdmf.write_xdmf(self.path, entries=self.entries, fixed=self.fixed,
+                                grids=self.grids)
         self.count += 1
 
     @contextlib.contextmanager

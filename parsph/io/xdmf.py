@@ -77,12 +77,22 @@ def _grid(h5_name: str, label: str, group: str, fields: dict, time=None) -> str:
     return "\n".join(lines)
 
 
-def xdmf_text(h5_name: str, entries: list, fixed: dict = None) -> str:
+def snapshot_grid(h5_name: str, entry: tuple) -> str:
+    """The index's grid of one snapshot (an :func:`entry`) of the file named ``h5_name``."""
+    key, time, fields = entry
+    return _grid(h5_name, f"snapshot {key}", f"/snapshots/{key}", fields, time)
+
+
+def xdmf_text(h5_name: str, entries: list, fixed: dict = None, grids: list = None) -> str:
     """The XDMF document for snapshot ``entries`` of the file named ``h5_name``;
     ``fixed`` ({field: (shape, dtype)} of ``/fixed``), when the fixed walls are
-    written once, adds them as a grid of their own."""
-    body = "\n".join(_grid(h5_name, f"snapshot {key}", f"/snapshots/{key}", fields, time)
-                     for key, time, fields in entries)
+    written once, adds them as a grid of their own. ``grids``: the entries'
+    :func:`snapshot_grid` texts, where kept (a running index makes one per
+    snapshot; remaking every grid at every snapshot grew with the square of
+    the snapshots)."""
+    if grids is None:
+        grids = [snapshot_grid(h5_name, e) for e in entries]
+    body = "\n".join(grids)
     walls = ("\n" + _grid(h5_name, "fixed walls", "/fixed", fixed)) if fixed else ""
     return ('<?xml version="1.0" ?>\n<!DOCTYPE Xdmf SYSTEM "Xdmf.dtd" []>\n'
             '<Xdmf Version="2.0">\n  <Domain>\n'
@@ -102,15 +112,16 @@ def xdmf_path(h5_path) -> Path:
     return Path(h5_path).with_suffix(".xdmf")
 
 
-def write_xdmf(h5_path, out=None, entries=None, fixed=None) -> Path:
+def write_xdmf(h5_path, out=None, entries=None, fixed=None, grids=None) -> Path:
     """Write (atomically: a reader never sees half a file) the XDMF index of
-    ``h5_path``, from ``entries`` and ``fixed`` (default: read from the file);
-    returns its path (default: beside it, ``.xdmf``)."""
+    ``h5_path``, from ``entries`` and ``fixed`` (default: read from the file)
+    and, if given, the entries' ``grids`` (:func:`xdmf_text`); returns its path
+    (default: beside it, ``.xdmf``)."""
     out = Path(out) if out is not None else xdmf_path(h5_path)
     if entries is None:
         entries = read_entries(h5_path)
         fixed = read_fixed(h5_path)
     tmp = out.with_name(out.name + ".tmp")
-    tmp.write_text(xdmf_text(Path(h5_path).name, entries, fixed))
+    tmp.write_text(xdmf_text(Path(h5_path).name, entries, fixed, grids))
     os.replace(tmp, out)
     return out
