@@ -102,6 +102,76 @@ def test_wall_passage_in_the_frame_of_a_moving_wall():
     assert i == -1
 
 
+def _passage_by_definition(n, p0, p1, starts_then, starts, ends, normals, depth):
+    """wall_passage's answer taken literally, wall by wall and particle by particle."""
+    best, best_at, crossed, cross_at = math.inf, (-1, -1), 0.0, (-1, -1)
+    for w in range(len(starts)):
+        for i in range(n):
+            t = ends[w] - starts[w]
+            d0 = np.dot(p0[i] - starts_then[w], normals[w])
+            if d0 < -depth:
+                continue
+            along, d = np.dot(p1[i] - starts[w], t), np.dot(p1[i] - starts[w], normals[w])
+            if 0.0 <= along <= np.dot(t, t) and d < best:
+                best, best_at = d, (i, w)
+            if d < -depth:
+                s = (d0 + depth) / (d0 - d)
+                along0 = np.dot(p0[i] - starts_then[w], t)
+                at = along0 + s * (along - along0)
+                reach = depth * math.sqrt(np.dot(t, t))
+                if -reach <= at <= np.dot(t, t) + reach and -d > crossed:
+                    crossed, cross_at = -d, (i, w)
+    return best, best_at, crossed, cross_at
+
+
+@pytest.mark.parametrize("seed", [0, 1, 2])
+def test_wall_passage_matches_its_definition(seed):
+    # a tank (left wall, floor, right wall) moving right in the step; particles
+    # inside, near and behind its walls, some of them out through the walls
+    rng = np.random.default_rng(seed)
+    starts = np.array([[0.0, 0.0], [0.0, 0.0], [1.0, 0.0]])
+    ends = np.array([[0.0, 0.5], [1.0, 0.0], [1.0, 0.5]])
+    normals = np.array([[1.0, 0.0], [0.0, 1.0], [-1.0, 0.0]])
+    moved = (starts + (0.002, 0.0), ends + (0.002, 0.0))
+    n = 400
+    p0 = rng.uniform([-0.05, -0.05], [1.05, 0.6], size=(n, 2))
+    p1 = p0 + rng.normal(0.0, 0.004, size=(n, 2))
+    p0[:20] = np.column_stack([rng.uniform(0.0, 0.003, 20), rng.uniform(0.05, 0.45, 20)])
+    p1[:20] = p0[:20] - rng.uniform(0.004, 0.02, 20)[:, None] * (1.0, 0.0)
+    p0[20:40] = np.column_stack([rng.uniform(0.05, 0.95, 20), rng.uniform(0.0, 0.003, 20)])
+    p1[20:40] = p0[20:40] - rng.uniform(0.004, 0.02, 20)[:, None] * (0.0, 1.0)
+    # past the floor's end, below its line: the deepest, but not within the floor
+    p0[40], p1[40] = (1.2, -0.0005), (1.2, -0.04)
+    # over the top of the left wall and down behind it in one step: no crossing
+    p0[41], p1[41] = (0.0025, 0.52), (-0.03, 0.49)
+    depth = 0.001
+    got = kernels.wall_passage(n, p0, p1, starts, ends, *moved, normals, depth)
+    best, best_at, crossed, cross_at = _passage_by_definition(n, p0, p1, starts, *moved,
+                                                              normals, depth)
+    assert got[0] == best and (got[1], got[2]) == best_at
+    assert got[3] == crossed > 0.0 and (got[4], got[5]) == cross_at
+
+
+def test_scan_matches_its_definition():
+    rng = np.random.default_rng(4)
+    n = 500
+    pos = rng.uniform(0, 1, size=(n, 2))
+    vel = rng.normal(0, 1, size=(n, 2))
+    rho = rng.normal(1000.0, 30.0, n)
+    speed = np.sqrt(vel[:, 0] ** 2 + vel[:, 1] ** 2)
+    dev = np.abs(rho / 1000.0 - 1.0)
+    code, i, value, worst_dev, worst_speed = kernels.scan_fluid(n, pos, vel, rho, 1000.0,
+                                                                10.0, 100.0)
+    assert code == kernels.OK and worst_speed == speed.max() and worst_dev == dev.max()
+    code, i, value, *_ = kernels.scan_fluid(n, pos, vel, rho, 1000.0, 10.0, 1.0)
+    assert (code, i, value) == (kernels.TOO_FAST, int(np.argmax(speed)), speed.max())
+    code, i, value, *_ = kernels.scan_fluid(n, pos, vel, rho, 1000.0, 0.01, 100.0)
+    assert (code, i, value) == (kernels.DENSITY, int(np.argmax(dev)), dev.max())
+    vel[[77, 300], 1] = math.nan
+    assert kernels.scan_fluid(n, pos, vel, rho, 1000.0, 10.0, 100.0)[:2] == (
+        kernels.NOT_FINITE, 77)
+
+
 def test_stable_step_names_the_particle_that_sets_it():
     rng = np.random.default_rng(1)
     n = 50
