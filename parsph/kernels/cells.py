@@ -82,7 +82,13 @@ def build_cells(pos, n, ids, ox, oy, inv_cell, kx0, ky0, nx, ny):
 def cell_range(coord, origin, inv_cell, k0, ncells):
     """First and one-past-last grid cell of the 3-cell block around ``coord``
     along one axis, clipped to the grid (empty when entirely outside it)."""
-    c = cell_index(coord, origin, inv_cell) - k0
+    return block_span(cell_index(coord, origin, inv_cell) - k0, ncells)
+
+
+@jit
+def block_span(c, ncells):
+    """First and one-past-last grid cell of the 3-cell block around grid cell
+    ``c`` (which may lie outside the grid) along one axis, clipped to the grid."""
     return max(c - 1, 0), min(c + 2, ncells)
 
 
