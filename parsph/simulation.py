@@ -146,7 +146,7 @@ class Simulation:
         self.walls_move = self.lines.any_moving
         #: the motion all walls ride (a sloshing tank), in whose frame the lists
         #: measure displacements, and its displacement when they were last built
-        self.frame_motion = common_motion(self.lines) if len(self.lines) else None
+        self.frame_motion = common_motion(self.lines)
         self.frame_at_build = np.zeros(2)
         #: the time of the last neighbour-list build
         self.build_time = 0.0
@@ -404,8 +404,9 @@ class Simulation:
         if self.frame_motion is None:
             return self.walls, fastest_wall(motions, t), None
         velocity = self.frame_motion.velocity(t)
-        frame = (self.frame_motion.displacement(t) - self.frame_at_build, velocity)
-        return self.walls, (fastest_wall(motions, t), fastest_wall(motions, t, velocity)), frame
+        frame = (self.frame_motion.displacement(t) - self.frame_at_build, velocity,
+                 fastest_wall(motions, t, velocity))
+        return self.walls, fastest_wall(motions, t), frame
 
     # ------------------------------------------------------------------ budgets and output
     def budget(self) -> dict:

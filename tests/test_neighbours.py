@@ -138,9 +138,9 @@ def test_rebuild_due_measured_in_the_walls_frame():
     walls.pos[:] = wall_start + shift
     tank_velocity = np.array([0.3, 0.0])
     ps.vel[:] = tank_velocity
-    frame = (shift, tank_velocity)
+    frame = (shift, tank_velocity, 0.0)
     assert dom.rebuild_due(ps, 1e-4, walls, 0.3)                  # the fixed frame's view
-    assert not dom.rebuild_due(ps, 1e-4, walls, (0.3, 0.0), frame)
+    assert not dom.rebuild_due(ps, 1e-4, walls, 0.3, frame)
     # the slabs do not move with the frame: the bound on the displacement in
     # the fixed frame covers the common one
     assert dom.moved >= np.sqrt(((ps.pos - start) ** 2).sum(axis=1)).max()
@@ -151,22 +151,22 @@ def test_rebuild_due_measured_in_the_walls_frame():
                                                                     60, radius)}
     assert len(near_walls) > 50 and near_walls <= listed_pairs(wall_list, 300)
     ps.vel[7] = tank_velocity + (10.0, 0.0)   # one more step at 10 m/s past the tank: due
-    assert dom.rebuild_due(ps, 1e-4, walls, (0.3, 0.0), frame)
+    assert dom.rebuild_due(ps, 1e-4, walls, 0.3, frame)
     ps.vel[7] = tank_velocity
     ps.pos[7] = start[7] + shift + (0.0021, 0.0)   # past half the skin from the tank
-    assert dom.rebuild_due(ps, 1e-4, walls, (0.3, 0.0), frame)
+    assert dom.rebuild_due(ps, 1e-4, walls, 0.3, frame)
     ps.pos[7] = start[7] + shift
     walls.pos[3] += (0.0021, 0.0)                  # a wall particle left its wall's motion
-    assert dom.rebuild_due(ps, 1e-4, walls, (0.3, 0.0), frame)
+    assert dom.rebuild_due(ps, 1e-4, walls, 0.3, frame)
     # water that stays while its tank moves a little: the fixed frame's view
     # holds (0.0019 m at most) where the tank's does not (up to 0.0034 m)
     small = np.array([0.0015, 0.0])
     ps.pos[:] = start + 0.0019 * np.column_stack([np.cos(angle), np.sin(angle)])
     ps.vel[:] = 0.0
     walls.pos[:] = wall_start + small
-    assert not dom.rebuild_due(ps, 1e-4, walls, (0.0, 0.0), (small, np.zeros(2)))
+    assert not dom.rebuild_due(ps, 1e-4, walls, 0.0, (small, np.zeros(2), 0.0))
     walls.pos[:] = wall_start + 2 * small        # now neither view holds
-    assert dom.rebuild_due(ps, 1e-4, walls, (0.0, 0.0), (2 * small, np.zeros(2)))
+    assert dom.rebuild_due(ps, 1e-4, walls, 0.0, (2 * small, np.zeros(2), 0.0))
 
 
 def test_frame_of_the_lists_is_the_motion_all_walls_ride():

@@ -103,19 +103,19 @@ class Exchange:
         displacement since the last build] (fluid, and ``moving_walls`` if
         given), whose maxima over ranks :meth:`due` decides on.
 
-        ``frame``: (displacement since the last build, velocity) of a frame that
-        every wall moves with (the sloshing tank), or None. A pair is missed
+        ``frame``: (displacement since the last build, velocity, the walls'
+        fastest speed in it) of a frame that every wall moves with (the
+        sloshing tank), or None. A pair is missed
         only if its two particles moved apart by more than the skin, and
         |d_i - d_j| <= |d_i - D| + |d_j - D| for any common D: the lists hold
         while every particle is within half the skin of where the last build
         found it, or of that place moved by the frame's D. Water that sways
         with its tank is then not counted as moving; water that runs against
-        it is, in the fixed frame. ``wall_speed``: the walls' fastest speed,
-        or (fixed frame, frame) when a frame is given."""
+        it is, in the fixed frame. ``wall_speed``: the walls' fastest speed."""
         if self.layout_changed or self.pos_at_build is None:
             return np.array([1.0, 0.0, 0.0, 0.0, 0.0, 0.0])
-        (sx, sy), (ux, uy) = frame if frame is not None else ((0.0, 0.0), (0.0, 0.0))
-        fixed_speed, frame_speed = wall_speed if frame is not None else (wall_speed,) * 2
+        (sx, sy), (ux, uy), frame_speed = (frame if frame is not None
+                                           else ((0.0, 0.0), (0.0, 0.0), wall_speed))
         largest = np.zeros(4)   # squared: displacement, speed; the same in the frame
         neighbours.displacement_measures(fluid.pos, self.pos_at_build, fluid.vel,
                                          fluid.n_owned, sx, sy, ux, uy, largest)
@@ -128,7 +128,7 @@ class Exchange:
                                              ux, uy, walls)
             out[1] = max(out[1], math.sqrt(walls[0]))
             out[3] = max(out[3], math.sqrt(walls[2]))
-            out[2] = max(out[2], fixed_speed)
+            out[2] = max(out[2], wall_speed)
             out[4] = max(out[4], frame_speed)
         out[5] = math.hypot(sx, sy)
         return out
@@ -139,7 +139,7 @@ class Exchange:
         if self.layout_changed or largest[0] > 0.0:
             self.moved = math.inf
             return True
-        _, moved, speed, frame_moved, frame_speed, shift = (float(v) for v in largest)
+        _, moved, speed, frame_moved, frame_speed, shift = largest.tolist()
         # how far any particle can be from where the last build found it, in
         # the fixed frame (the slabs do not move with the frame)
         self.moved = min(moved, frame_moved + shift)
