@@ -32,7 +32,6 @@ import numpy as np
 
 from . import config as cfg
 from .kernels import health as kernels
-from .kernels import stepping
 from .kernels.state import SOUND
 
 QUANTITY = {
@@ -150,19 +149,22 @@ class Guard:
             f"= {self.outflow_fraction:g} of the fluid (at most {limit}); the fastest, "
             f"particle {fluid.ids[i]} at {_at(fluid.pos[i])}, at {speed:.4g} m/s"), speed)
 
-    def dt_finding(self, fluid, evaluator, par, cfl, force_factor, dt: float) -> Finding | None:
-        """The automatic step fell below the floor: name the particle that sets
-        it, on the rank that owns it (None elsewhere)."""
-        n = fluid.n_owned
-        if n == 0:
+    def dt_finding(self, fluid, evaluator, dt: float, stable) -> Finding | None:
+        """The automatic step fell below the floor: name what sets it, on the rank
+        whose stable step it is (None elsewhere). ``stable``: this rank's
+        (stable step, particle setting it) from
+        :func:`parsph.integrate.stable_step`."""
+        local, i = stable
+        if fluid.n_owned == 0 or local > dt:
             return None
-        ev = evaluator
-        local, i = stepping.stable_dt(n, par.h, ev.acc, ev.state, ev.mu_max, cfl, force_factor)
-        if i < 0 or local > dt:
-            return None
-        acc = float(np.hypot(*ev.acc[i]))
         floor = f"{self.dt_floor:.3g} s" + (" = 1/100 of the starting step" if self.dt_floor_auto
                                              else "")
+        if i < 0:
+            return Finding(DT_FLOOR, (
+                f"the time step fell to {dt:.3g} s < guard.dt_floor = {floor}, set by the "
+                f"laminar viscosity's limit 0.125 h^2 / nu"), -local)
+        ev = evaluator
+        acc = float(np.hypot(*ev.acc[i]))
         return Finding(DT_FLOOR, (
             f"the time step fell to {dt:.3g} s < guard.dt_floor = {floor}, set by "
             f"fluid particle {fluid.ids[i]} at {_at(fluid.pos[i])} (acceleration {acc:.4g} "

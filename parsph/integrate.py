@@ -5,8 +5,11 @@ decides what to call and in which order. One step of the predictor-corrector
 (Monaghan 1989, the seed paper's; ``time.scheme: predictor_corrector``):
 
     rates at t^n            -> dt (stable limit, reduced over all ranks)
-    predict to t^n + dt/2   -> refresh halo -> rates at the half step
+    predict to t^n + dt/2   -> walls at t^n + dt/2, refresh halo -> rates at the half step
     correct to t^n + dt
+
+The schemes never call out: the time loop (:mod:`parsph.simulation`) makes the
+evaluations between their halves (:attr:`middle`: where in the step).
 
 One step of the kick-drift-kick (velocity Verlet, ``kick_drift_kick``), one
 evaluation of the rates per step instead of two:
@@ -22,26 +25,32 @@ import math
 
 import numpy as np
 
+from . import fields
 from .evaluate import RateEvaluator
 from .kernels import stepping
 from .particles import ParticleSet
 from .scene import Parameters
 
 
-def stable_dt(par: Parameters, r: RateEvaluator, n_owned: int, cfl: float,
-              force_factor: float) -> float:
-    """Local stable step (Monaghan & Kos 1999):
+def stable_step(par: Parameters, r: RateEvaluator, n_owned: int, cfl: float,
+                force_factor: float):
+    """This rank's stable step (Monaghan & Kos 1999), and the owned particle that
+    sets it (-1: none, or the laminar limit sets it):
 
         dt = min( cfl min_i h / (c_i + max_j |h v_ij . r_ij / (r_ij^2 + 0.01 h^2)|),
                   force_factor min_i sqrt(h / |a_i|),
                   0.125 h^2 / nu )     (the laminar term's limit, Morris et al. 1997)
 
-    ``inf`` when this rank owns no fluid (the global minimum is taken by the caller).
+    from the rates in ``r``; ``inf`` when this rank owns no fluid (the global
+    minimum is taken by the caller). The one place the stable step is worked
+    out: the time loop's step and the guard's report of a collapsing step.
     """
     if n_owned == 0:
-        return math.inf
-    local = stepping.stable_dt(n_owned, par.h, r.acc, r.state, r.mu_max, cfl, force_factor)[0]
-    return min(local, par.viscous_dt_limit)
+        return math.inf, -1
+    local, i = stepping.stable_dt(n_owned, par.h, r.acc, r.state, r.mu_max, cfl, force_factor)
+    if par.viscous_dt_limit < local:
+        return par.viscous_dt_limit, -1
+    return local, i
 
 
 def next_on_grid(t: float, interval: float) -> int:
@@ -64,12 +73,11 @@ def initial_dt_limit(par: Parameters, max_density: float, cfl: float, force_fact
     return min(limit, par.viscous_dt_limit)
 
 
-def make_stepper(scheme: str, evaluator: RateEvaluator, fluid: ParticleSet, start_refresh,
-                 move_walls=None):
-    """The stepper of ``time.scheme`` (``fluid`` gets what the scheme carries)."""
+def make_scheme(scheme: str, evaluator: RateEvaluator, fluid: ParticleSet):
+    """The time scheme of ``time.scheme`` (``fluid`` gets what the scheme carries)."""
     if scheme == "kick_drift_kick":
-        return KickDriftKick(evaluator, fluid, start_refresh, move_walls)
-    return PredictorCorrector(evaluator, start_refresh, move_walls)
+        return KickDriftKick(evaluator, fluid)
+    return PredictorCorrector(evaluator)
 
 
 class StartState:
@@ -97,143 +105,219 @@ class StartState:
         return tuple(out)
 
 
-def restore_owned(fluid: ParticleSet, pos, vel, rho) -> None:
-    """Put the owned fluid's state back to a step's start (nothing may have been
-    added or removed since)."""
+def integrated_fields(evaluator: RateEvaluator) -> list:
+    """The scalars the boundary method advances with the fluid
+    (:class:`parsph.boundary.base.Integrated`; none without walls)."""
+    return evaluator.boundary.integrated() if evaluator.boundary is not None else []
+
+
+def _value(field):
+    return getattr(field.particles, field.name)
+
+
+def _values(fields) -> tuple:
+    return tuple(_value(f) for f in fields)
+
+
+def owned_state(fluid: ParticleSet) -> tuple:
+    """The owned entries of the fields the scheme advances (the registry's
+    ``integrated`` fields, :mod:`parsph.fields`: position, velocity, density)."""
     n = fluid.n_owned
-    assert len(pos) == n, "the owned particles changed since the step started"
-    fluid.pos[:n], fluid.vel[:n], fluid.rho[:n] = pos, vel, rho
+    return tuple(getattr(fluid, name)[:n] for name in fields.integrated())
+
+
+def restore_owned(fluid: ParticleSet, *start) -> None:
+    """Put the owned fluid's state (:func:`owned_state`) back to a step's start
+    (nothing may have been added or removed since)."""
+    n = fluid.n_owned
+    assert len(start[0]) == n, "the owned particles changed since the step started"
+    for view, values in zip(owned_state(fluid), start):
+        view[:] = values
 
 
 class PredictorCorrector:
     """Advances the owned fluid particles (and the boundary method's own state,
-    if it has one) by one step of length dt.
-
-    ``start_refresh(fluid)`` is called whenever owned values have changed and
-    the rates are about to read neighbours' values (it puts the halo refresh in
-    flight; the evaluation of the rates finishes it); ``move_walls(t)`` (None in a
-    scene without moving walls) puts the walls where they are at t.
+    if it has one) by one step of length dt, in two halves around one
+    evaluation of the rates at t + :attr:`middle` dt, which the time loop
+    makes (walls where they are then, halo refreshed); the rates at t^n come
+    from an evaluation the loop makes first (:meth:`rates_at_start`).
     """
 
-    def __init__(self, evaluator: RateEvaluator, start_refresh, move_walls=None):
+    #: where in the step the rates are evaluated between the two halves
+    middle = 0.5
+
+    def __init__(self, evaluator: RateEvaluator):
         self.evaluator = evaluator
-        self.boundary = evaluator.boundary
-        self.start_refresh = start_refresh
-        self.move_walls = move_walls
+        #: the boundary method's scalars advanced with the fluid
+        self.fields = integrated_fields(evaluator)
         self.step_start = None
         self.start_state = StartState()
+        self.fields_start = StartState()
 
-    def start_step(self, fluid: ParticleSet, halo_fresh: bool = False) -> None:
-        """Rates at t^n (they also set the step length); the caller has put any
-        moving walls where they are at t^n (it needs them there to decide on a
-        neighbour-list rebuild first)."""
-        self.evaluator.evaluate(fluid, None if halo_fresh else self.start_refresh(fluid))
+    def rates_at_start(self, fluid: ParticleSet) -> bool:
+        """Must the rates at t^n be evaluated now? (Always.)"""
+        return True
 
-    def finish_step(self, fluid: ParticleSet, dt: float, t: float = 0.0) -> None:
-        """Predict, re-evaluate at the half step (walls where they are then), correct."""
+    def took_start_rates(self, fluid: ParticleSet) -> None:
+        """The rates at t^n were evaluated."""
+
+    def first_half(self, fluid: ParticleSet, dt: float) -> None:
+        """Predict to the half step with the rates at t^n."""
         n = fluid.n_owned
         ev = self.evaluator
-        self.step_start = self.start_state.copy(fluid.pos[:n], fluid.vel[:n], fluid.rho[:n])
+        self.step_start = self.start_state.copy(*owned_state(fluid))
         pos_start, vel_start, rho_start = self.step_start
         stepping.predict(n, 0.5 * dt, pos_start, vel_start, rho_start, ev.acc, ev.drho_dt,
                          fluid.pos, fluid.vel, fluid.rho)
-        if self.boundary is not None:
-            self.boundary.start_step()
-            self.boundary.predict(0.5 * dt)
-        refresh = self.start_refresh(fluid)
-        if self.move_walls is not None:
-            self.move_walls(t + 0.5 * dt)
-        ev.evaluate(fluid, refresh)
+        if self.fields:
+            self.fields_start_values = self.fields_start.copy(*_values(self.fields))
+            for field, start in zip(self.fields, self.fields_start_values):
+                values = _value(field)
+                stepping.advance_density(len(values), 0.5 * dt, start, field.rates(),
+                                         field.floor, values)
+
+    def second_half(self, fluid: ParticleSet, dt: float) -> None:
+        """Correct to t^n + dt with the rates at the half step."""
+        n = fluid.n_owned
+        ev = self.evaluator
+        pos_start, vel_start, rho_start = self.step_start
         stepping.correct(n, dt, pos_start, vel_start, rho_start, ev.acc, ev.drho_dt,
                          fluid.pos, fluid.vel, fluid.rho)
-        if self.boundary is not None:
-            self.boundary.correct(dt)
-
-    def settle(self, fluid: ParticleSet) -> None:
-        """Halos and the boundary's wall values for the current state (after
-        :meth:`undo_step`, before the state is written)."""
-        self.start_step(fluid)
+        for field, start in zip(self.fields, self.fields_start_values if self.fields else ()):
+            values = _value(field)
+            stepping.advance_density(len(values), dt, start, field.rates(), field.floor, values)
 
     def undo_step(self, fluid: ParticleSet) -> None:
         """Put the owned fluid (and the boundary's own state) back where the last
         step started (the guard's last good state); nothing may have been added
-        or removed since."""
+        or removed since. The loop then evaluates the rates of that state (halos
+        and wall values)."""
         restore_owned(fluid, *self.step_start)
-        if self.boundary is not None:
-            self.boundary.undo()
+        for field, start in zip(self.fields, self.fields_start_values if self.fields else ()):
+            _value(field)[:] = start
 
 
 class KickDriftKick:
     """Advances the owned fluid particles by one velocity-Verlet step of length
-    dt, with one evaluation of the rates (at the step's end; those at its start
-    are carried from the step before in ``fluid.step_rates``, which travel with
-    the particles through migration and reordering, and into the snapshots so
-    that a restart continues bit for bit).
+    dt, with one evaluation of the rates (at the step's end, which the time
+    loop makes between the two halves; those at its start are carried from the
+    step before in ``fluid.step_rates``, which travel with the particles
+    through migration and reordering, and into the snapshots so that a restart
+    continues bit for bit).
 
     The rates at t^(n+1) are evaluated at r^(n+1) with v and rho predicted by
     the rates at t^n; the trapezoidal kick that follows is second order, as the
-    predictor-corrector is. Wall particles must carry no state of their own
-    (the case refuses dynamic walls with this scheme).
+    predictor-corrector is. The boundary method's scalars (the density of
+    dynamic walls) are advanced alike: predicted with the rates they carry
+    from t^n (in their particles' field ``<name>_rate``, which travels with
+    them), closed by the trapezoidal rule, kept at or above their floor.
     """
 
-    def __init__(self, evaluator: RateEvaluator, fluid: ParticleSet, start_refresh,
-                 move_walls=None):
-        assert evaluator.boundary is None or not evaluator.boundary.info.wall_state
+    middle = 1.0
+
+    def __init__(self, evaluator: RateEvaluator, fluid: ParticleSet):
         self.evaluator = evaluator
-        self.start_refresh = start_refresh
-        self.move_walls = move_walls
+        self.fields = integrated_fields(evaluator)
         self.step_start = None
         self.start_state = StartState()
+        self.fields_start = StartState()
+        for field in self.fields:
+            if field.carried not in field.particles.FIELDS:
+                field.particles.add_field(field.carried, np.zeros(len(field.particles)))
         #: the carried rates hold those of the current state (set on a restart)
         self.rates_valid = False
         #: ``fluid.layout`` when the evaluator's arrays last held the carried rates
         #: (None: they do not); they need copying back only after a layout change
         self.rates_layout = None
-        if "step_rates" not in fluid.FIELDS:
-            fluid.add_field("step_rates", np.zeros((len(fluid), stepping.RATES_WIDTH)))
+        if fields.STEP_RATES.name not in fluid.FIELDS:
+            fluid.add_field(fields.STEP_RATES.name, np.zeros(
+                (len(fluid),) + fields.STEP_RATES.shape(fluid.dim)))
 
-    def start_step(self, fluid: ParticleSet, halo_fresh: bool = False) -> None:
-        """Rates at t^n: evaluated on the first step, else those carried (put
-        back where the stable step reads them if the particles moved in memory)."""
-        ev, n = self.evaluator, fluid.n_owned
+    def rates_at_start(self, fluid: ParticleSet) -> bool:
+        """Must the rates at t^n be evaluated now? Only on the first step; else
+        those carried are put back where the stable step reads them if the
+        particles moved in memory."""
         if not self.rates_valid:
-            ev.evaluate(fluid, None if halo_fresh else self.start_refresh(fluid))
-            stepping.keep_rates(n, ev.acc, ev.drho_dt, ev.mu_max, ev.state, fluid.step_rates)
-            self.rates_valid = True
-            self.rates_layout = fluid.layout
-            return
+            return True
         if fluid.layout != self.rates_layout:   # reordered, migrated, or a restart
+            ev = self.evaluator
             ev.buffers_for(fluid)
-            stepping.take_rates(n, fluid.step_rates, ev.acc, ev.drho_dt, ev.mu_max, ev.state)
+            stepping.take_rates(fluid.n_owned, fluid.step_rates, ev.acc, ev.drho_dt,
+                                ev.mu_max, ev.state)
             self.rates_layout = fluid.layout
+        return False
 
-    def finish_step(self, fluid: ParticleSet, dt: float, t: float = 0.0) -> None:
-        """Kick and drift, evaluate at t^(n+1) (walls where they are then), kick."""
-        n = fluid.n_owned
+    def took_start_rates(self, fluid: ParticleSet) -> None:
+        """The rates at t^n were evaluated: they are carried from now on."""
         ev = self.evaluator
-        self.step_start = self.start_state.copy(fluid.pos[:n], fluid.vel[:n], fluid.rho[:n],
-                                                fluid.step_rates[:n])
+        stepping.keep_rates(fluid.n_owned, ev.acc, ev.drho_dt, ev.mu_max, ev.state,
+                            fluid.step_rates)
+        for field in self.fields:
+            getattr(field.particles, field.carried)[:] = field.rates()
+        self.rates_valid = True
+        self.rates_layout = fluid.layout
+
+    def first_half(self, fluid: ParticleSet, dt: float) -> None:
+        """Kick and drift: r^(n+1), and v, rho predicted to t^(n+1)."""
+        n = fluid.n_owned
+        self.step_start = self.start_state.copy(*owned_state(fluid), fluid.step_rates[:n])
         pos_start, vel_start, rho_start, rates_start = self.step_start
         stepping.kick_drift(n, dt, pos_start, vel_start, rho_start, rates_start,
                             fluid.pos, fluid.vel, fluid.rho)
-        refresh = self.start_refresh(fluid)
-        if self.move_walls is not None:
-            self.move_walls(t + dt)
-        ev.evaluate(fluid, refresh)
+        if self.fields:
+            self.fields_start_values = self.fields_start.copy(
+                *_values(self.fields), *(getattr(f.particles, f.carried) for f in self.fields))
+            for field, start in zip(self.fields, self.fields_start_values):
+                values = _value(field)
+                stepping.advance_density(len(values), dt, start,
+                                         getattr(field.particles, field.carried), field.floor,
+                                         values)
+
+    def second_half(self, fluid: ParticleSet, dt: float) -> None:
+        """The closing kick with the rates at t^(n+1), which are carried on."""
+        n = fluid.n_owned
+        ev = self.evaluator
+        _, vel_start, rho_start, rates_start = self.step_start
         stepping.kick(n, dt, vel_start, rho_start, rates_start, ev.acc, ev.drho_dt,
                       fluid.vel, fluid.rho)
         stepping.keep_rates(n, ev.acc, ev.drho_dt, ev.mu_max, ev.state, fluid.step_rates)
+        for field, start in zip(self.fields, self.fields_start_values if self.fields else ()):
+            values, carried, rates = _value(field), getattr(field.particles, field.carried), \
+                field.rates()
+            stepping.trapezoid_density(len(values), 0.5 * dt, start, carried, rates,
+                                       field.floor, values)
+            carried[:] = rates
         self.rates_layout = fluid.layout
 
-    def settle(self, fluid: ParticleSet) -> None:
-        """Halos and the boundary's wall values for the current state (the
-        carried rates are left as they are)."""
-        self.evaluator.evaluate(fluid, self.start_refresh(fluid))
-        self.rates_layout = None
+    def carried_rows(self, particles: ParticleSet, rows: np.ndarray) -> np.ndarray:
+        """The rates that the entries ``rows`` of ``particles`` (not the fluid:
+        walls) carry to the next step, in the layout of ``fluid.step_rates``
+        (zeros where they carry none): what a restart needs of them."""
+        out = np.zeros((len(rows), stepping.RATES_WIDTH))
+        for field in self.fields:
+            if field.particles is particles and field.name == "rho":
+                out[:, stepping.RATE_DRHO] = getattr(particles, field.carried)[rows]
+        return out
+
+    def take_carried(self, particles: ParticleSet, rates: np.ndarray) -> None:
+        """On a restart: the carried rates of the owned entries of ``particles``
+        from rows made by :meth:`carried_rows` (one per owned entry)."""
+        n = particles.n_owned
+        for field in self.fields:
+            if field.particles is particles and field.name == "rho":
+                getattr(particles, field.carried)[:n] = rates[:, stepping.RATE_DRHO]
 
     def undo_step(self, fluid: ParticleSet) -> None:
-        """Put the owned fluid and its carried rates back where the last step started."""
+        """Put the owned fluid and its carried rates back where the last step
+        started; the loop then evaluates the rates of that state (halos and
+        wall values; the carried rates are left as they are)."""
         pos_start, vel_start, rho_start, rates_start = self.step_start
         restore_owned(fluid, pos_start, vel_start, rho_start)
         fluid.step_rates[: fluid.n_owned] = rates_start
+        if self.fields:
+            k = len(self.fields)
+            for field, start, carried in zip(self.fields, self.fields_start_values[:k],
+                                             self.fields_start_values[k:]):
+                _value(field)[:] = start
+                getattr(field.particles, field.carried)[:] = carried
         self.rates_layout = None   # the evaluator holds the undone step's rates

@@ -12,6 +12,8 @@ from enum import IntEnum
 
 import numpy as np
 
+from . import fields
+
 
 class Kind(IntEnum):
     """Particle kinds, as stored in the output's ``kind`` dataset (int8)."""
@@ -24,19 +26,20 @@ FLUID, FIXED_WALL, MOVING_WALL = Kind.FLUID, Kind.FIXED_WALL, Kind.MOVING_WALL
 
 
 class ParticleSet:
-    """Positions (N, 2), velocities (N, 2), densities, masses, global ids and kinds,
-    and any ``extra`` per-particle arrays (walls carry their ``normal``), which
-    travel with the particles through every selection and reordering."""
+    """The fields of :data:`parsph.fields.BASE`: positions (N, D), velocities
+    (N, D), densities, masses, global ids and kinds, and any ``extra``
+    per-particle arrays (walls carry their ``normal``), which travel with the
+    particles through every selection and reordering. ``dim`` (D) is taken
+    from the positions (2 for an empty flat array)."""
 
-    BASE_FIELDS = ("pos", "vel", "rho", "mass", "ids", "kind")
+    BASE_FIELDS = tuple(f.name for f in fields.BASE)
 
-    def __init__(self, pos, vel, rho, mass, ids, kind, n_owned=None, extra=None):
-        self.pos = np.ascontiguousarray(pos, dtype=np.float64).reshape(-1, 2)
-        self.vel = np.ascontiguousarray(vel, dtype=np.float64).reshape(-1, 2)
-        self.rho = np.ascontiguousarray(rho, dtype=np.float64)
-        self.mass = np.ascontiguousarray(mass, dtype=np.float64)
-        self.ids = np.ascontiguousarray(ids, dtype=np.int64)
-        self.kind = np.ascontiguousarray(kind, dtype=np.int8)
+    def __init__(self, pos, vel, rho, mass, ids, kind, n_owned=None, extra=None, dim=None):
+        pos = np.asarray(pos)
+        self.dim = int(dim if dim is not None else (pos.shape[1] if pos.ndim == 2 else 2))
+        for field, values in zip(fields.BASE, (pos, vel, rho, mass, ids, kind)):
+            values = np.ascontiguousarray(values, dtype=field.dtype)
+            setattr(self, field.name, values.reshape((-1,) + field.shape(self.dim)))
         self.FIELDS = self.BASE_FIELDS + tuple(extra or ())
         for name, values in (extra or {}).items():
             setattr(self, name, np.ascontiguousarray(values))
@@ -62,7 +65,8 @@ class ParticleSet:
     def select(self, index) -> "ParticleSet":
         """A new set of the given entries (all treated as owned)."""
         extra = {f: getattr(self, f)[index] for f in self.FIELDS[len(self.BASE_FIELDS):]}
-        return ParticleSet(*(getattr(self, f)[index] for f in self.BASE_FIELDS), extra=extra)
+        return ParticleSet(*(getattr(self, f)[index] for f in self.BASE_FIELDS), extra=extra,
+                           dim=self.dim)
 
     def reorder_owned(self, order: np.ndarray) -> None:
         """Permute the owned particles into ``order`` (a permutation of

@@ -36,13 +36,15 @@ import math
 
 import numpy as np
 
+from .hooks import Hook
 from .integrate import next_on_grid
 from .kernels.eos import tait_pressure
 from .kernels.smoothing import kernel_values
 
 
-class Probes:
-    """The probes of a case (``cfg``: :class:`parsph.config.ProbesConfig`)."""
+class Probes(Hook):
+    """The probes of a case (``cfg``: :class:`parsph.config.ProbesConfig`); a hook
+    of the time loop that samples at step ends when due."""
 
     def __init__(self, cfg, par, comm, motions=None):
         """``motions``: the case's motion objects by name (those probes ride with)."""
@@ -87,6 +89,10 @@ class Probes:
         k0 = len(self.points)
         columns = [x + shift[k0 + k][0] for k, (_, x) in enumerate(self.columns)]
         return points, columns
+
+    def step_end(self, run, report) -> None:
+        if self.due(run.t):
+            self.sample(run.fluid, run.t)
 
     def sample(self, fluid, t: float) -> None:
         """Take one sample of every probe (collective: every rank calls it)."""

@@ -5,6 +5,8 @@ from __future__ import annotations
 import sys
 import time
 
+from .hooks import Hook
+
 
 def _clock(seconds: float) -> str:
     seconds = max(0, int(round(seconds)))
@@ -13,8 +15,9 @@ def _clock(seconds: float) -> str:
     return f"{h}:{m:02d}:{s:02d}" if h else f"{m:d}:{s:02d}"
 
 
-class Progress:
-    """Rewrites one terminal line at most every ``every`` seconds of wall time."""
+class Progress(Hook):
+    """Rewrites one terminal line at most every ``every`` seconds of wall time (a
+    hook of the time loop, at step ends)."""
 
     def __init__(self, t_end: float, enabled: bool, stream=None, every: float = 0.5):
         self.t_end = t_end
@@ -24,6 +27,9 @@ class Progress:
         self.started = time.perf_counter()
         self.last = -1e300
         self.shown = False
+
+    def step_end(self, run, report) -> None:
+        self.update(run.t, run.step, run.dt)
 
     def update(self, t: float, step: int, dt: float) -> None:
         if not self.enabled:

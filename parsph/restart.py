@@ -22,13 +22,19 @@ from dataclasses import dataclass
 import h5py
 import numpy as np
 
+from . import fields as F
 from .config import CaseError, apply_override, changed_keys, parse_case, parse_yaml
-from .io.hdf5 import group_rows
+from .integrate import next_on_grid
+from .io.hdf5 import group_rows, read_probes
+from .particles import Kind, ParticleSet
 
 #: Keys (dotted prefixes) a restart may change.
 MAY_CHANGE = ("time.end", "output.", "guard.", "parallel.")
 
-#: Snapshot attributes a restart reads (besides time and step).
+#: Snapshot attributes a restart needs (besides time and step), written with
+#: every snapshot by :func:`run_state` and taken up by :func:`resume`; files
+#: of older versions may lack the further ones :func:`run_state` writes
+#: (``output_interval``, ``build_time``).
 STATE_ATTRS = ("dt_last", "next_output", "layout_changed", "removed_count", "removed_mass",
                "dt_min", "dt_max", "fixed_ratio")
 #: Root attributes of the run as first started.
@@ -108,23 +114,21 @@ def read_state(path, index=None) -> RestartState:
                                         f"(complete: {complete[0]} to {complete[-1]})")
             grp = snaps[name]
             state = grp
-            if "build_position" not in grp and "restart" in f:
+            if F.BUILD_POSITION not in grp and "restart" in f:
                 # written in single precision: the full state of the last snapshot
                 if f["restart"].attrs.get("snapshot") != name:
                     raise _refuse(path, f"snapshot {name} was written in single precision; "
                                         f"only the last one, {f['restart'].attrs.get('snapshot')}"
                                         ", can be continued (its full state is in /restart)")
                 state = f["restart"]
-            missing = [k for k in ("id", "position", "velocity", "density", "build_position")
-                       if k not in state]
-            missing += [k for k in ("kind",) if k not in grp]
+            missing = [k for k in F.RESTART_REQUIRED if k not in state]
+            missing += [k for k in (F.BY_NAME["kind"].dataset,) if k not in grp]
             missing += [k for k in STATE_ATTRS if k not in grp.attrs]
             missing += [k for k in RUN_ATTRS if k not in f.attrs]
             if missing:
                 raise _refuse(path, f"snapshot {name} lacks {missing[0]!r}, which a restart "
                                     "needs (written by an older parsph?)")
-            fields = group_rows(f, state, ("id", "position", "velocity", "density",
-                                           "build_position", "step_rates", "mass"))
+            fields = group_rows(f, state, F.RESTART_DATASETS)
             if "mass" not in fields:
                 raise _refuse(path, "no particle masses (/static) in the file")
             # kinds by id, from the snapshot (a /restart group has none)
@@ -155,3 +159,83 @@ def copy_start(source, target, name: str, case_yaml: str) -> None:
                 src.copy(src[group], dst, group)
         dst.create_group("snapshots")
         src.copy(src["snapshots"][name], dst["snapshots"], name)
+
+
+def run_state(run) -> dict:
+    """What a restart needs of the run ``run`` (a :class:`parsph.simulation.Simulation`)
+    besides the particles, as snapshot attributes (:data:`STATE_ATTRS` and the
+    optional ones); :func:`resume` takes them up."""
+    s = run.summary
+    return {"removed_count": s.removed, "removed_mass": s.mass_removed, "dt_last": run.dt,
+            "next_output": run.output.next_output, "output_interval": run.output.interval,
+            **run.schedule.state(), "dt_min": s.dt_min, "dt_max": s.dt_max,
+            "fixed_ratio": run.fixed_ratio}
+
+
+def resume(run, r: RestartState) -> None:
+    """Continue ``run`` from the restart snapshot ``r``: its time, step, counters
+    and next output; the neighbour lists rebuilt from the positions they were
+    built from in the run continued (so the sums run in the same order), then
+    the particles put where they are."""
+    s, a = run.summary, r.attrs
+    run.t, run.step = r.time, r.step
+    run.dt = float(a["dt_last"])
+    out = run.output
+    out.next_output = int(a["next_output"])
+    if float(a.get("output_interval", out.interval)) != out.interval:
+        # output.interval changed: the first output time after t on the new grid
+        out.next_output = next_on_grid(run.t, out.interval)
+    run.fixed_ratio = float(a["fixed_ratio"])
+    s.removed, s.mass_removed = int(a["removed_count"]), float(a["removed_mass"])
+    s.dt_min, s.dt_max = float(a["dt_min"]), float(a["dt_max"])
+    s.fluid_particles = int(r.run["initial_fluid_count"])
+    s.particles = int(r.run["initial_particles"])
+    s.mass_initial = float(r.run["initial_fluid_mass"])
+    s.energy_initial = float(r.run["initial_energy"])
+    s.snapshots = r.index + 1
+    f, w = run.fluid, run.walls
+    f.pos[: f.n_owned] = r.fields["build_position"][r.rows(f.ids[: f.n_owned])]
+    if "step_rates" in f.FIELDS:
+        if "step_rates" not in r.fields:
+            raise CaseError(f"--restart {r.path}: snapshot {r.name} lacks 'step_rates', "
+                            f"which a restart of time.scheme = {run.case.time.scheme!r} "
+                            f"needs; the file is left as it was")
+        f.step_rates[: f.n_owned] = r.fields["step_rates"][r.rows(f.ids[: f.n_owned])]
+        if run.scheme.fields:   # the walls' carried rates (dynamic walls)
+            run.scheme.take_carried(w, r.fields["step_rates"][r.rows(w.ids[: w.n_owned])])
+        run.scheme.rates_valid = True
+    if run.walls_motion is not None:
+        w.pos[: w.n_owned] = r.fields["build_position"][r.rows(w.ids[: w.n_owned])]
+        run.walls_motion.forget()   # not where any time has them
+    run.rebuild()
+    f.pos[: f.n_owned] = r.fields["position"][r.rows(f.ids[: f.n_owned])]
+    if run.walls_motion is not None:
+        run.walls_motion.at_time(run.t)
+    run.schedule.resume(a)
+    if not run.append and run.rank == 0:
+        copy_start(r.path, run.path, r.name, run.case_yaml)
+    run.comm.Barrier()
+    out.append(r.index, run.t)
+    if run.probes.active:
+        run.probes.resume(read_probes(run.path) if run.rank == 0 else {}, run.t)
+
+
+def check_walls(run, r: RestartState) -> None:
+    """The walls rebuilt from the case are those of the file (same ids and
+    kinds); the boundary method takes the densities it keeps as state."""
+    w = run.walls
+    nw = w.n_owned
+    rows = r.rows(w.ids[:nw])
+    ok = (rows < len(r.fields["id"])).all() and (r.fields["id"][np.minimum(
+        rows, len(r.fields["id"]) - 1)] == w.ids[:nw]).all()
+    if not ok or not (r.fields["kind"][rows] == w.kind[:nw]).all():
+        raise CaseError(f"--restart {r.path}: its wall particles are not those of its "
+                        f"case (a file of another parsph version?); the file is left as it was")
+    if run.boundary is not None:
+        run.boundary.restore(r.fields["density"][rows])
+
+
+def restart_fluid(r: RestartState):
+    """The fluid particles of a restart snapshot (sorted by id)."""
+    fluid = r.fields["kind"] == Kind.FLUID
+    return ParticleSet(*(r.fields[field.dataset][fluid] for field in F.BASE))

@@ -4,6 +4,7 @@ the output's ``/summary``."""
 from __future__ import annotations
 
 import math
+import time
 from dataclasses import dataclass
 
 import numpy as np
@@ -109,3 +110,36 @@ class Summary:
             comm, [guard.largest_deviation, guard.largest_speed, -guard.closest_approach])
         self.largest_density_deviation, self.largest_speed = dev, speed
         self.closest_wall_approach = -approach if guard.check_walls else math.nan
+
+    def start(self, run) -> dict:
+        """The figures of ``run``'s initial state (collective), also as the run's
+        file attributes."""
+        comm, f, w = run.comm, run.fluid, run.walls
+        self.particles = int(total(comm, [f.n_owned + w.n_owned])[0])
+        self.fluid_particles = int(total(comm, [f.n_owned])[0])
+        start_budget = run.budget()
+        self.mass_initial = start_budget["fluid_mass"]
+        self.energy_initial = start_budget["total_energy"]
+        return {"initial_fluid_count": self.fluid_particles, "initial_particles": self.particles,
+                "initial_fluid_mass": self.mass_initial, "initial_energy": self.energy_initial}
+
+    def close(self, run) -> "Summary":
+        """Budgets, parallel and guard figures of ``run`` (a
+        :class:`parsph.simulation.Simulation`) so far, into this summary and its
+        file (collective)."""
+        self.wall_seconds = time.perf_counter() - run.started
+        # on a shared machine the CPU time is the steadier measure of cost
+        self.cpu_seconds = time.process_time() - run.cpu_started
+        self.steps = run.step
+        end_budget = run.budget()
+        self.mass_final = end_budget["fluid_mass"]
+        self.energy_final = end_budget["total_energy"]
+        self.momentum_final = tuple(float(v) for v in end_budget["momentum"])
+        self.dt_min = min(self.dt_min, self.dt_max)
+        self.record_parallel(run.comm, run.exchange)
+        if run.fixed_dt is not None:
+            self.fixed_dt_ratio = float(largest(run.comm, [run.fixed_ratio])[0])
+        self.record_guard(run.comm, run.guard)
+        run.output.write_probes()
+        run.output.writer.write_summary(self.as_attrs())
+        return self

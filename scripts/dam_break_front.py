@@ -23,29 +23,9 @@ import numpy as np
 ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
 
-from parsph.analysis import front_errors, read_reference, surge_front  # noqa: E402
-from parsph.io import read_attrs, read_snapshot, snapshot_names  # noqa: E402
-
-T_MAX = 3.3
-
-
-def front_history(path):
-    par = read_attrs(path, "parameters")
-    times, fronts = [], []
-    for name in snapshot_names(path):
-        snap = read_snapshot(path, name, sort_by_id=False)
-        times.append(float(snap["time"]))
-        fronts.append(surge_front(snap, 2.0 * par["h"]))
-    return np.array(times), np.array(fronts), par
-
-
-def evaluate(path, width=0.3):
-    t, x, par = front_history(path)
-    ref = read_reference()
-    keep = ref["T"] <= T_MAX
-    raw, shift, shifted = front_errors(t, x, width, par["gravity"], ref["T"][keep], ref["Z"][keep])
-    return {"t": t, "x": x, "raw": raw, "shift": shift, "shifted": shifted, "ref": ref,
-            "width": width, "gravity": par["gravity"]}
+# from parsph.measure, under the names this script has always given them
+from parsph.measure import T_MAX, front_history  # noqa: E402, F401
+from parsph.measure import dam_break_front as evaluate  # noqa: E402
 
 
 def main():

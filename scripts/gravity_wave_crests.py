@@ -12,47 +12,14 @@ sqrt(g (h + a)), a the crest height above the still depth h.
 """
 
 import argparse
-import math
 import sys
 from pathlib import Path
 
-import numpy as np
-
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 
-from parsph.analysis import surface_profile  # noqa: E402
-from parsph.io import read_attrs, read_snapshot, read_times, snapshot_names  # noqa: E402
-
-
-def crests(path, t, centre=1.5, gap=0.1):
-    par = read_attrs(path, "parameters")
-    times = read_times(path)
-    snap = read_snapshot(path, snapshot_names(path)[int(np.argmin(np.abs(times - t)))])
-    bins, top = surface_profile(snap, 0.0, 2 * centre, par["dx"], 2.0 * par["h"])
-    x = bins + 0.5 * par["dx"]
-    left = (x < centre - gap) & np.isfinite(top)
-    right = (x > centre + gap) & np.isfinite(top)
-    kl = np.flatnonzero(left)[np.argmax(top[left])]
-    kr = np.flatnonzero(right)[np.argmax(top[right])]
-    return {"time": float(snap["time"]), "left_height": float(top[kl]),
-            "right_height": float(top[kr]), "left_distance": float(centre - x[kl]),
-            "right_distance": float(x[kr] - centre)}
-
-
-def analyse(path, t=0.55, centre=1.5, depth=0.15, g=9.81):
-    late = crests(path, t, centre)
-    times = read_times(path)
-    early_t = float(times[times >= 0.2][0])
-    early = crests(path, early_t, centre)
-    dt = late["time"] - early["time"]
-    speed_l = (late["left_distance"] - early["left_distance"]) / dt
-    speed_r = (late["right_distance"] - early["right_distance"]) / dt
-    a = 0.5 * (late["left_height"] + late["right_height"]) - depth
-    return {**late, "height_asymmetry": late["left_height"] - late["right_height"],
-            "position_asymmetry": late["left_distance"] - late["right_distance"],
-            "speed_left": speed_l, "speed_right": speed_r, "amplitude": a,
-            "sqrt_gh": math.sqrt(g * depth), "sqrt_g_h_a": math.sqrt(g * (depth + a)),
-            "from_time": early["time"]}
+# from parsph.measure, under the names this script has always given them
+from parsph.measure import crests  # noqa: E402, F401
+from parsph.measure import gravity_wave_crests as analyse  # noqa: E402
 
 
 def main():

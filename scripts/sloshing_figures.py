@@ -22,10 +22,10 @@ sys.path.insert(0, str(ROOT))
 sys.path.insert(0, str(ROOT / "scripts"))
 
 from animate import animate  # noqa: E402
-from wave_gauge import gauge_history  # noqa: E402
 
 from parsph.analysis import wall_lines  # noqa: E402
 from parsph.io import read_attrs, read_times  # noqa: E402
+from parsph.measure import gauge_history  # noqa: E402
 
 
 def main(argv=None) -> int:

@@ -18,30 +18,8 @@ from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 
-from parsph.analysis import displacement, hydrostatic_errors  # noqa: E402
-from parsph.io import read_attrs, read_snapshot, snapshot_names  # noqa: E402
-
-
-def check(path, settle=0.5):
-    par = read_attrs(path, "parameters")
-    dx = par["dx"]
-    first = read_snapshot(path, 0)
-    fluid = first["kind"] == 0
-    y0 = first["position"][fluid, 1]
-    surface = y0.max() + 0.5 * dx
-    bulk = y0 < surface - 2.0 * par["h"]
-    rows = []
-    for name in snapshot_names(path):
-        snap = read_snapshot(path, name)
-        d = displacement(first, snap) / dx
-        err = hydrostatic_errors(snap, par["rho0"], par["gravity"], surface, dx)
-        lowest = snap["position"][snap["kind"] == 0, 1].min()
-        rows.append({"time": float(snap["time"]), "max_disp": float(d.max()),
-                     "max_disp_bulk": float(d[bulk].max()),
-                     "l2": err["l2"], "bottom_error": err["bottom_error"],
-                     "lowest_fluid_y": float(lowest)})
-    settled = [r for r in rows if r["time"] >= settle]
-    return rows, settled
+# from parsph.measure, under the names this script has always given them
+from parsph.measure import still_water_check as check  # noqa: E402
 
 
 def main():

@@ -16,23 +16,7 @@ import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 
-from parsph.analysis import surface_elevations, wall_displacement  # noqa: E402
-from parsph.io import read_attrs, read_snapshot, snapshot_names  # noqa: E402
-
-
-def gauge_history(path, xs, moving=False):
-    par = read_attrs(path, "parameters")
-    names = snapshot_names(path)
-    first = read_snapshot(path, names[0])
-    times, rows = [], []
-    for name in names:
-        snap = first if name == names[0] else read_snapshot(path, name)
-        shift = wall_displacement(snap, first)[0] if moving else 0.0
-        times.append(float(snap["time"]))
-        # the bulk of the water found once per snapshot, for all gauges
-        rows.append(surface_elevations(snap, [x + shift for x in xs], par["dx"],
-                                       2.0 * par["h"]))
-    return np.array(times), np.array(rows)
+from parsph.measure import gauge_history  # noqa: E402
 
 
 def main():

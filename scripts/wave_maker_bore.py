@@ -23,46 +23,10 @@ import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 
-from parsph.analysis import surface_profile  # noqa: E402
 from parsph.io import read_attrs, read_snapshot, snapshot_names  # noqa: E402
-
-
-def piston_bore(U, h0, g=9.81):
-    """(h1, W) of the shallow-water piston problem: the root h1 > h0 of
-    (h1 U / (h1 - h0))^2 = g h1 (h1 + h0) / (2 h0), by bisection."""
-    def excess(h1):
-        return (h1 * U / (h1 - h0)) ** 2 - g * h1 * (h1 + h0) / (2.0 * h0)
-    lo, hi = h0 * (1.0 + 1e-12), h0 + 100.0 * U * U / g + 10.0 * h0
-    for _ in range(200):
-        mid = 0.5 * (lo + hi)
-        lo, hi = (mid, hi) if excess(mid) > 0.0 else (lo, mid)
-    h1 = 0.5 * (lo + hi)
-    return h1, h1 * U / (h1 - h0)
-
-
-def measure(path, h0=0.05, t0=0.2, t1=0.3, floor_end=0.5):
-    par = read_attrs(path, "parameters")
-    dx, radius = par["dx"], 2.0 * par["h"]
-    times, fronts, heights = [], [], []
-    for name in snapshot_names(path):
-        snap = read_snapshot(path, name)
-        t = float(snap["time"])
-        if not (t0 - 1e-9 <= t <= t1 + 1e-9):
-            continue
-        plate_x = snap["position"][snap["kind"] == 2, 0].mean()
-        bins, top = surface_profile(snap, plate_x, floor_end, dx, radius)
-        above = np.flatnonzero(top > 1.5 * h0)
-        if len(above) == 0:
-            continue
-        front = bins[above[-1]] + dx
-        plateau = top[(bins > plate_x + 0.03) & (bins < front - 0.03)]
-        times.append(t)
-        fronts.append(front)
-        heights.append(float(np.nanmedian(plateau)) if len(plateau) else np.nan)
-    times, fronts = np.array(times), np.array(fronts)
-    W = float(np.polyfit(times, fronts, 1)[0])
-    return {"h1": float(np.nanmean(heights)), "W": W, "times": times, "fronts": fronts,
-            "heights": np.array(heights)}
+# from parsph.measure, under the names this script has always given them
+from parsph.measure import piston_bore  # noqa: E402
+from parsph.measure import wave_maker_bore as measure  # noqa: E402
 
 
 def runup(path, toe=0.5, angle_deg=5.0):

@@ -30,7 +30,7 @@ def halo_exact(out):
     """Halo copies equal their owners' values, and evaluating the rates leaves them alone."""
     sim = dam_break(out, "time.end=0.05", "output.interval=0.05")
     sim.run()
-    sim._rebuild()
+    sim.rebuild()
     f = sim.fluid
     n = f.n_owned
     assert f.n_halo > 0, "a 2-rank dam break has halo particles"
@@ -43,11 +43,12 @@ def halo_exact(out):
     before = {name: getattr(f, name)[n:].copy() for name in f.FIELDS}
     # a whole step with the halo refresh switched off: every kernel runs, and
     # none may write a halo entry
-    refresh = sim.stepper.start_refresh
-    sim.stepper.start_refresh = lambda fluid: None
-    sim.stepper.start_step(f, halo_fresh=True)
-    sim.stepper.finish_step(f, 1e-5)
-    sim.stepper.start_refresh = refresh
+    scheme, ev = sim.scheme, sim.evaluator
+    ev.evaluate(f)
+    scheme.took_start_rates(f)
+    scheme.first_half(f, 1e-5)
+    ev.evaluate(f)
+    scheme.second_half(f, 1e-5)
     for name in f.FIELDS:
         assert np.array_equal(getattr(f, name)[n:], before[name]), name
     # refreshing puts the owners' new values in
@@ -61,9 +62,9 @@ def halo_exact(out):
 def set_slabs(sim, edges):
     """Put the slab edges by hand and redistribute, lists and halos rebuilt."""
     sim.exchange.dec.edges = np.array(edges, dtype=float)
-    sim.exchange.layout_changed = True
+    sim.schedule.changed()
     sim.exchange.walls_ready = False
-    sim._rebuild()
+    sim.rebuild()
 
 
 def empty_rank(out):
@@ -101,6 +102,7 @@ def rebuild_decision(out):
     rebuild decision must combine them as a serial run would."""
     from parsph.parallel.exchange import Exchange
     from parsph.particles import FLUID, ParticleSet
+    from parsph.schedule import NeighbourSchedule
     rank = COMM.Get_rank()
     pos = np.array([[0.1 + rank, 0.0]])
     fluid = ParticleSet(pos, np.zeros((1, 2)), np.ones(1), np.ones(1), np.array([rank]),
@@ -111,11 +113,14 @@ def rebuild_decision(out):
                  log=lambda *a: None)
     dom.dec.edges = np.array([-np.inf, 0.6, np.inf])
     dom.rebuild(fluid, walls, walls_move=False)
+    no_walls = type("Lines", (), {"motions": [], "motion": np.zeros(0, dtype=int)})()
+    schedule = NeighbourSchedule(COMM, 0.004, no_walls, walls_move=False)
+    schedule.built(fluid, walls, 0.0)
     if rank == 0:
         fluid.pos[0, 0] += 0.0018          # 0.9 of half the skin...
     else:
         fluid.vel[0, 0] = 3.0              # ... and 1.5 * 3 m/s * 1e-4 s = 0.45 mm more
-    due = dom.rebuild_due(fluid, 1e-4)
+    due = schedule.due(fluid, walls, 0.0, 1e-4)
     assert due, "each rank alone is below half the skin; together they are above it"
 
 

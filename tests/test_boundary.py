@@ -61,15 +61,18 @@ def test_dynamic_walls_start_hydrostatic_under_water():
     assert np.allclose(rho[floor], expected, rtol=1e-12)
 
 
-def test_dynamic_walls_hold_still_water(tmp_path):
+@pytest.mark.parametrize("scheme", ["predictor_corrector", "kick_drift_kick"])
+def test_dynamic_walls_hold_still_water(tmp_path, scheme):
     # hydrostatics is the reference: pressure against rho0 g (H - y) after the
     # first 0.5 s; measured at dx = 2 cm over 2 s: bottom-row pressure within
     # 2.0%, L2 2.9%, interior particles (2h from every wall and the surface)
-    # moved 0.18 dx, none below the floor line
+    # moved 0.18 dx, none below the floor line (the predictor-corrector; the
+    # kick-drift-kick step, which advances the wall densities alike: 1.99%,
+    # 2.8%, 0.18 dx)
     from parsph.analysis import hydrostatic_errors
     out = tmp_path / "still.h5"
     r = run_cli(CASES / "still_water.yaml", "--output", out, "--set", "particles.dx=0.02",
-                "--set", "boundary.method=dynamic")
+                "--set", "boundary.method=dynamic", "--set", f"time.scheme={scheme}")
     assert r.returncode == 0, r.stderr
     par = read_attrs(out, "parameters")
     first = read_snapshot(out, 0)

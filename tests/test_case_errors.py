@@ -26,14 +26,6 @@ def check_refusal(tmp_path, case_path, overrides, *words):
     return line
 
 
-def test_scheme_that_cannot_advance_the_walls_is_refused(tmp_path):
-    line = check_refusal(tmp_path, CASES / "dam_break.yaml",
-                         ["time.scheme=kick_drift_kick", "boundary.method=dynamic"],
-                         "time.scheme = 'kick_drift_kick'", "boundary.method = 'dynamic'",
-                         "lennard_jones, dummy")
-    assert "predictor_corrector" in line
-
-
 def test_no_slip_needs_walls_in_the_sums_and_a_viscosity(tmp_path):
     check_refusal(tmp_path, CASES / "dam_break.yaml",
                   ["boundary.slip=no_slip", "physics.viscosity=1e-6"],

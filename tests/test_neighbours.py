@@ -88,29 +88,61 @@ def test_wall_list_and_table_growth():
     assert vl.table.shape[1] >= vl.count.max() > 16
 
 
+class Sway:
+    """A wall motion held at a displacement and velocity the test sets."""
+
+    def __init__(self):
+        self.shift = np.zeros(2)
+        self.speed = np.zeros(2)
+
+    def displacement(self, t):
+        return np.array(self.shift, dtype=float)
+
+    def velocity(self, t):
+        return np.array(self.speed, dtype=float)
+
+
+class Lines:
+    """What the neighbour schedule reads of a scene's walls: their motions, and
+    the index of each wall's motion."""
+
+    def __init__(self, motions, motion):
+        self.motions = motions
+        self.motion = np.array(motion, dtype=int)
+
+
 def test_rebuild_due_at_half_the_skin():
     from mpi4py import MPI
     from parsph.parallel.exchange import Exchange
+    from parsph.schedule import NeighbourSchedule
     pos = np.random.default_rng(1).uniform(0, 0.1, size=(200, 2))
     ps = particle_set(pos)
     walls = particle_set(np.zeros((0, 2)), first_id=200)
     dom = Exchange(MPI.COMM_WORLD, fluid_halo=0.03, wall_halo=0.03, skin=0.004,
                  rebalance_threshold=0.1, log=lambda *a: None)
+    schedule = NeighbourSchedule(MPI.COMM_WORLD, 0.004, Lines([], []), walls_move=False)
     dom.distribute(ps, walls)
-    assert dom.rebuild_due(ps, 1e-4)          # nothing built yet
-    dom.rebuild(ps, walls, walls_move=False)
-    assert not dom.rebuild_due(ps, 1e-4)
+
+    def rebuild_due(dt):
+        return schedule.due(ps, walls, 0.0, dt)
+
+    def rebuild():
+        dom.rebuild(ps, walls, walls_move=False)
+        schedule.built(ps, walls, 0.0)
+    assert rebuild_due(1e-4)                  # nothing built yet
+    rebuild()
+    assert not rebuild_due(1e-4)
     ps.pos[0, 0] += 0.0019                    # less than skin / 2 = 0.002
-    assert not dom.rebuild_due(ps, 1e-4)
+    assert not rebuild_due(1e-4)
     ps.vel[0, 0] = 1.0                        # ... but one more step at 1 m/s would pass it
-    assert dom.rebuild_due(ps, 1e-4)
+    assert rebuild_due(1e-4)
     ps.vel[0, 0] = 0.0
     ps.pos[0, 0] += 0.0002                    # now past it
-    assert dom.rebuild_due(ps, 1e-4)
-    dom.rebuild(ps, walls, walls_move=False)
-    assert not dom.rebuild_due(ps, 1e-4)
-    dom.layout_changed = True                 # particles removed: rebuild
-    assert dom.rebuild_due(ps, 1e-4)
+    assert rebuild_due(1e-4)
+    rebuild()
+    assert not rebuild_due(1e-4)
+    schedule.changed()                        # particles removed: rebuild
+    assert rebuild_due(1e-4)
 
 
 def test_rebuild_due_measured_in_the_walls_frame():
@@ -119,6 +151,7 @@ def test_rebuild_due_measured_in_the_walls_frame():
     # tank counts, and the lists built before still hold every pair in reach
     from mpi4py import MPI
     from parsph.parallel.exchange import Exchange
+    from parsph.schedule import NeighbourSchedule
     rng = np.random.default_rng(2)
     radius, skin = 0.02, 0.004
     start = rng.uniform(0, 0.1, size=(300, 2))
@@ -126,24 +159,36 @@ def test_rebuild_due_measured_in_the_walls_frame():
     ps, walls = particle_set(start.copy()), particle_set(wall_start.copy(), first_id=300)
     dom = Exchange(MPI.COMM_WORLD, fluid_halo=radius + skin, wall_halo=radius + skin,
                    skin=skin, rebalance_threshold=0.1, log=lambda *a: None)
+    tank = Sway()
+    # the tank's frame (every wall rides the one motion), and the fixed frame's
+    # view of the same walls (two walls riding the motion as if apart)
+    in_frame = NeighbourSchedule(MPI.COMM_WORLD, skin, Lines([tank], [0]), walls_move=True)
+    fixed = NeighbourSchedule(MPI.COMM_WORLD, skin, Lines([tank, tank], [0, 1]),
+                              walls_move=True)
+    assert in_frame.frame is tank and fixed.frame is None
     dom.distribute(ps, walls)
     dom.rebuild(ps, walls, walls_move=True)
+    in_frame.built(ps, walls, 0.0)
+    fixed.built(ps, walls, 0.0)
     fluid_list = VerletList(radius, skin, True, (-1.0, -1.0), radius)
     wall_list = VerletList(radius, skin, False, (-1.0, -1.0), radius)
     fluid_list.build(ps, ps)
     wall_list.build(ps, walls)
+
+    def rebuild_due(schedule):
+        return schedule.due(ps, walls, 0.0, 1e-4)
     shift = np.array([0.05, 0.01])           # 25 skins, in the fixed frame
     angle = rng.uniform(0, 2 * np.pi, 300)   # and each particle 0.0019 < skin / 2 relative
     ps.pos[:] = start + shift + 0.0019 * np.column_stack([np.cos(angle), np.sin(angle)])
     walls.pos[:] = wall_start + shift
     tank_velocity = np.array([0.3, 0.0])
     ps.vel[:] = tank_velocity
-    frame = (shift, tank_velocity, 0.0)
-    assert dom.rebuild_due(ps, 1e-4, walls, 0.3)                  # the fixed frame's view
-    assert not dom.rebuild_due(ps, 1e-4, walls, 0.3, frame)
+    tank.shift, tank.speed = shift, tank_velocity
+    assert rebuild_due(fixed)                 # the fixed frame's view
+    assert not rebuild_due(in_frame)
     # the slabs do not move with the frame: the bound on the displacement in
     # the fixed frame covers the common one
-    assert dom.moved >= np.sqrt(((ps.pos - start) ** 2).sum(axis=1)).max()
+    assert in_frame.moved >= np.sqrt(((ps.pos - start) ** 2).sum(axis=1)).max()
     within = {(int(i), int(j)) for i, j in neighbours_bruteforce(ps.pos, 300, ps.pos, 300,
                                                                 radius) if i != j}
     assert len(within) > 1000 and within <= listed_pairs(fluid_list, 300)
@@ -151,22 +196,24 @@ def test_rebuild_due_measured_in_the_walls_frame():
                                                                     60, radius)}
     assert len(near_walls) > 50 and near_walls <= listed_pairs(wall_list, 300)
     ps.vel[7] = tank_velocity + (10.0, 0.0)   # one more step at 10 m/s past the tank: due
-    assert dom.rebuild_due(ps, 1e-4, walls, 0.3, frame)
+    assert rebuild_due(in_frame)
     ps.vel[7] = tank_velocity
     ps.pos[7] = start[7] + shift + (0.0021, 0.0)   # past half the skin from the tank
-    assert dom.rebuild_due(ps, 1e-4, walls, 0.3, frame)
+    assert rebuild_due(in_frame)
     ps.pos[7] = start[7] + shift
     walls.pos[3] += (0.0021, 0.0)                  # a wall particle left its wall's motion
-    assert dom.rebuild_due(ps, 1e-4, walls, 0.3, frame)
+    assert rebuild_due(in_frame)
     # water that stays while its tank moves a little: the fixed frame's view
     # holds (0.0019 m at most) where the tank's does not (up to 0.0034 m)
     small = np.array([0.0015, 0.0])
     ps.pos[:] = start + 0.0019 * np.column_stack([np.cos(angle), np.sin(angle)])
     ps.vel[:] = 0.0
     walls.pos[:] = wall_start + small
-    assert not dom.rebuild_due(ps, 1e-4, walls, 0.0, (small, np.zeros(2), 0.0))
+    tank.shift, tank.speed = small, np.zeros(2)
+    assert not rebuild_due(in_frame)
     walls.pos[:] = wall_start + 2 * small        # now neither view holds
-    assert dom.rebuild_due(ps, 1e-4, walls, 0.0, (2 * small, np.zeros(2), 0.0))
+    tank.shift = 2 * small
+    assert rebuild_due(in_frame)
 
 
 def test_frame_of_the_lists_is_the_motion_all_walls_ride():

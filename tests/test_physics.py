@@ -82,3 +82,22 @@ def test_dam_break_budgets(dam_break):
     # and the collapse turns potential into kinetic energy
     last = read_snapshot(dam_break, names[-1])
     assert last["kinetic_energy"] > 0.2 * (first["potential_energy"] - last["potential_energy"])
+
+
+def test_dam_break_front_kick_drift_kick_with_dynamic_walls(tmp_path):
+    # the wall densities advanced by the one-evaluation step as the fluid's are:
+    # the front against Martin & Moyce where the study has the predictor-corrector
+    # with the same walls at this dx (docs/accuracy-and-cost.md, dx = 5 mm: raw
+    # 0.482, shifted 0.205, shift +0.28; measured here 0.467, 0.189, +0.27). The
+    # two schemes differ by 0.007 and 0.002 with the paper's walls (same table),
+    # so 0.03 bounds a scheme's share and catches a wall that lets the water by
+    from dam_break_front import evaluate
+    out = tmp_path / "dam_break.h5"
+    r = run_cli(CASES / "dam_break.yaml", "--output", out, "--set", "output.interval=0.005",
+                "--set", "boundary.method=dynamic", "--set", "time.scheme=kick_drift_kick",
+                timeout=1500)
+    assert r.returncode == 0, r.stderr
+    res = evaluate(out)
+    assert res["raw"] == pytest.approx(0.482, abs=0.03)
+    assert res["shifted"] == pytest.approx(0.205, abs=0.03)
+    assert res["shift"] > 0

@@ -89,6 +89,9 @@ def test_restart_from_an_output_time_is_bitwise(tmp_path, uninterrupted):
     (2, 1, "wave_maker", ["particles.dx=0.01", "boundary.method=dynamic"]),
     # the rates the kick-drift-kick carries from step to step, moving dummy walls
     (1, 2, "sloshing", ["time.scheme=kick_drift_kick", "boundary.method=dummy"]),
+    # wall densities advanced by the kick-drift-kick, with the rates they carry
+    (1, 2, "wave_maker", ["particles.dx=0.01", "boundary.method=dynamic",
+                          "time.scheme=kick_drift_kick"]),
 ])
 def test_restart_on_other_ranks_is_bitwise(tmp_path, first, then, case, extra):
     path = CASES / f"{case}.yaml"

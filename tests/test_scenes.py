@@ -10,6 +10,7 @@ from conftest import CASES, ROOT, run_cli
 from parsph import launch
 from parsph.analysis import penetrations
 from parsph.io import read_attrs, read_snapshot, snapshot_names
+from parsph.measure import dominant_frequency
 
 sys.path.insert(0, str(ROOT / "scripts"))
 
@@ -71,23 +72,6 @@ def test_wave_maker_bore_against_piston_theory(tmp_path_factory):
     assert r["h1"] == pytest.approx(h1, rel=0.20)
     assert r["h1"] > 0.05 * 1.5
     assert_walls_hold(path)
-
-
-def dominant_frequency(t, s, band=(0.3, 1.0)):
-    """The frequency in ``band`` whose least-squares fit a cos + b sin + c
-    explains most of the signal, scanned at 1e-4 Hz: robust to the weaker
-    higher modes the push also excites."""
-    ok = np.isfinite(s)
-    t, s = t[ok], s[ok]
-    best, best_f = -1.0, None
-    for f in np.arange(band[0], band[1], 1e-4):
-        m = np.column_stack([np.cos(2 * np.pi * f * t), np.sin(2 * np.pi * f * t),
-                             np.ones_like(t)])
-        coef, *_ = np.linalg.lstsq(m, s, rcond=None)
-        explained = np.hypot(coef[0], coef[1])
-        if explained > best:
-            best, best_f = explained, f
-    return best_f, best
 
 
 @pytest.mark.parametrize("method", ["lennard_jones", "dummy"])

@@ -11,7 +11,9 @@ from conftest import ROOT
 
 sys.path.insert(0, str(ROOT / "scripts"))
 
-from study import fit_slope, last_message, parse_variants, split_top_level  # noqa: E402
+from study import last_message, parse_variants, split_top_level  # noqa: E402
+
+from parsph.convergence import fit_slope  # noqa: E402
 
 STUDY = ROOT / "scripts" / "study.py"
 
@@ -118,7 +120,7 @@ def test_last_message_says_why_a_run_stopped():
 
 
 def test_orders_and_converged_values_of_synthetic_ladders():
-    from study import gravity_wave_finish, still_water_finish
+    from parsph.convergence import gravity_wave_finish, still_water_finish
     # an error falling like dx^2 against an exact answer: order 2
     still = [{"variant": "paper", "dx": dx, "outcome": "ok", "pressure_l2": 3.0 * dx ** 2}
              for dx in (0.04, 0.02, 0.01)]

@@ -10,17 +10,39 @@ During the run (an instance per run, holding its neighbour lists and
 buffers): ``rebuild_lists``, ``add_rates`` (after the fluid-fluid sums, it adds
 the walls' share to the rates of the owned fluid), ``energy`` (its share of
 the energy budget), ``wall_fields`` (density and pressure written for the
-owned wall particles), and, for methods with a state of their own that the
-predictor-corrector advances, ``start_step``, ``predict``, ``correct`` and
-``undo``.
+owned wall particles), and, for methods with a state of their own,
+``integrated``: the per-particle scalars that the time scheme advances with
+the fluid (:class:`Integrated`; every scheme advances them alike, so every
+method runs with every scheme).
 """
 
 from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Callable
 
 import numpy as np
 
 from ..neighbour_lists import VerletList
 from ..particles import ParticleSet
+
+
+@dataclass
+class Integrated:
+    """A per-particle scalar of ``particles`` (the array ``getattr(particles,
+    name)``, every entry: owned and halo copies) that the time scheme advances
+    with the fluid, d value / dt = ``rates()`` (the rates of the last
+    evaluation, one per entry), kept at or above ``floor``. A scheme that
+    carries rates from step to step keeps them in the field ``name + "_rate"``
+    of the same particles (:mod:`parsph.integrate`)."""
+    particles: ParticleSet
+    name: str
+    rates: Callable[[], np.ndarray]
+    floor: float
+
+    @property
+    def carried(self) -> str:
+        return self.name + "_rate"
 
 
 class BoundaryMethod:
@@ -96,17 +118,9 @@ class BoundaryMethod:
         """On a restart: ``density`` of the owned wall particles as written (only a
         method whose wall density is state uses it)."""
 
-    def start_step(self) -> None:
-        pass
-
-    def predict(self, half_dt: float) -> None:
-        pass
-
-    def correct(self, dt: float) -> None:
-        pass
-
-    def undo(self) -> None:
-        pass
+    def integrated(self) -> list:
+        """The scalars the time scheme advances with the fluid (:class:`Integrated`)."""
+        return []
 
 
 class LayeredWalls(BoundaryMethod):

@@ -14,8 +14,6 @@ class MethodInfo:
     module: str
     doc: str
     spacing_in_dx: float
-    #: the wall particles carry a state that the time scheme advances (their density)
-    wall_state: bool = False
     #: the wall particles take part in the SPH sums (they can carry a no-slip drag)
     in_sums: bool = True
 
@@ -29,7 +27,7 @@ METHODS = {m.name: m for m in (
     MethodInfo("dynamic", "dynamic",
                "layers of wall particles whose density follows the continuity equation "
                "(the dynamic boundary condition of Crespo et al. 2007, DualSPHysics' default)",
-               1.0, wall_state=True),
+               1.0),
 )}
 
 DEFAULT = "lennard_jones"

@@ -10,8 +10,8 @@ particle's density grows as fluid approaches,
 
 over its fluid neighbours, and the pressure it then exerts through the same
 pair terms as a fluid particle (:mod:`parsph.kernels.pairs`) holds the water
-back. The wall density is advanced by the same predictor-corrector as the
-fluid's and kept at or above rho0, so a wall never pulls water (DualSPHysics
+back. The wall density is advanced by the time scheme with the fluid's
+(:meth:`DynamicWalls.integrated`) and kept at or above rho0, so a wall never pulls water (DualSPHysics
 does the same, "to prevent absorption of fluid particles by boundaries").
 Walls under water start at the hydrostatic density of the water above them,
 so still water starts in balance. Every rank advances all its wall entries,
@@ -23,10 +23,10 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..kernels import budgets, eos, stepping
+from ..kernels import budgets, eos
 from ..kernels.pairs import WALL_PAIRS, pair_rates
 from ..kernels.state import pack_fluid
-from .base import LayeredWalls
+from .base import Integrated, LayeredWalls
 from .catalogue import METHODS
 
 
@@ -50,7 +50,6 @@ class DynamicWalls(LayeredWalls):
         self.drho_dt = np.zeros(0)
         self.scratch_acc = np.zeros((0, 2))
         self.scratch_mu = np.zeros(0)
-        self.rho_start = None
 
     def resize(self, n_walls: int) -> None:
         super().resize(n_walls)
@@ -88,23 +87,12 @@ class DynamicWalls(LayeredWalls):
         eos.tait_pressure(nw, self.walls.rho, self.eos, pressure)
         return self.walls.rho[:nw], pressure
 
-    # the wall density is advanced with the fluid's (predictor-corrector)
     def restore(self, density) -> None:
         self.walls.rho[: self.walls.n_owned] = density
 
-    def start_step(self) -> None:
-        self.rho_start = self.walls.rho.copy()
-
-    def predict(self, half_dt: float) -> None:
-        stepping.advance_density(len(self.walls), half_dt, self.rho_start, self.drho_dt,
-                                 self.par.rho0, self.walls.rho)
-
-    def correct(self, dt: float) -> None:
-        stepping.advance_density(len(self.walls), dt, self.rho_start, self.drho_dt,
-                                 self.par.rho0, self.walls.rho)
-
-    def undo(self) -> None:
-        self.walls.rho[:] = self.rho_start
+    def integrated(self) -> list:
+        """The wall density, d rho_w / dt from :meth:`add_rates`, at or above rho0."""
+        return [Integrated(self.walls, "rho", lambda: self.drho_dt, self.par.rho0)]
 
 
 METHOD = DynamicWalls

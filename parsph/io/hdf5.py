@@ -46,13 +46,13 @@ from pathlib import Path
 import h5py
 import numpy as np
 
-from .. import __version__
+from .. import __version__, fields
 from . import xdmf
 
-SNAPSHOT_FIELDS = ("position", "velocity", "density", "pressure", "mass", "kind", "id")
+SNAPSHOT_FIELDS = fields.SNAPSHOT_DATASETS
 #: Written with every snapshot for a restart: where each particle was when the
 #: neighbour lists in use were built (the next steps' sums run in that order).
-RESTART_FIELDS = ("build_position",)
+RESTART_FIELDS = (fields.BUILD_POSITION,)
 
 
 class OutputError(RuntimeError):

@@ -66,11 +66,21 @@ def stable_dt(n_owned, h, acc, state, mu_max, cfl, force_factor):
 
 @jit_parallel
 def advance_density(n, step, rho_start, drho_dt, floor, rho):
-    """rho = max(rho_start + step drho_dt, floor) for ``[0, n)``: the density of
-    wall particles that follow the continuity equation (dynamic walls), in the
-    predictor (step dt/2) and the corrector (step dt)."""
+    """rho = max(rho_start + step drho_dt, floor) for ``[0, n)``: a scalar that a
+    boundary method integrates with the fluid (the density of dynamic walls),
+    in the predictor (step dt/2), the corrector (step dt) and the kick-drift
+    (step dt, with the rates carried from t^n)."""
     for i in prange(n):
         rho[i] = max(rho_start[i] + step * drho_dt[i], floor)
+
+
+@jit_parallel
+def trapezoid_density(n, half_dt, rho_start, rate_start, rate_end, floor, rho):
+    """rho = max(rho_start + dt/2 (rate_start + rate_end), floor) for ``[0, n)``:
+    the closing kick of such a scalar (``half_dt`` = dt/2), as :func:`kick` does
+    for the fluid's density."""
+    for i in prange(n):
+        rho[i] = max(rho_start[i] + half_dt * (rate_start[i] + rate_end[i]), floor)
 
 
 # ---------------------------------------------------------------- kick-drift-kick

@@ -1,13 +1,8 @@
-"""When to rebalance, migrate and rebuild halos: the parallel side of the time loop.
+"""Rebalance, migrate and rebuild halos: the parallel side of the time loop.
 
 Neighbour lists, halos and slab ownership are rebuilt together, at the start
-of a step, when the lists could otherwise miss a pair before the step ends:
-when the largest displacement since the last rebuild, plus what the fastest
-particle can cover in one more step, exceeds half the skin (LAMMPS's
-"neighbor every 1 check yes"), or when particles were added or removed. The
-test is reduced over all ranks, so every rank, and a serial run of the same
-case, rebuilds at the same steps: the neighbour order, and so every sum, is
-then the same however many ranks there are.
+of a step, at the steps :class:`parsph.schedule.NeighbourSchedule` decides on
+(the same on every rank); in between the halo is refreshed.
 """
 
 from __future__ import annotations
@@ -18,7 +13,6 @@ import time
 import numpy as np
 
 from ..config import CaseError
-from ..kernels import neighbours
 from ..particles import ParticleSet
 from .decomposition import SlabDecomposition
 from .halo import Halo
@@ -26,8 +20,9 @@ from .migrate import migrate
 
 
 class Exchange:
-    """Decides, for the whole run, when to rebalance the slabs, migrate particles
-    and rebuild the halos and lists, and does it; refreshes the halo in between."""
+    """Rebalances the slabs when the load needs it, migrates particles and
+    rebuilds the halos (at the rebuilds of the lists); refreshes the halo in
+    between."""
 
     #: rebalances the log describes (the rest only count, in the run's summary)
     LOGGED_REBALANCES = 3
@@ -36,19 +31,12 @@ class Exchange:
 
     def __init__(self, comm, fluid_halo: float, wall_halo: float, skin: float,
                  rebalance_threshold: float, log):
-        from mpi4py import MPI
-        self.MPI = MPI
         self.dec = SlabDecomposition(comm)
         self.fluid_halo = Halo(self.dec, fluid_halo)
         self.wall_halo = Halo(self.dec, wall_halo)
         self.skin = skin
         self.threshold = rebalance_threshold
         self.log = log
-        self.pos_at_build = None
-        self.layout_changed = True
-        #: the largest displacement over all ranks since the last build, as the
-        #: last rebuild decision saw it (inf: unknown)
-        self.moved = math.inf
         self.walls_ready = False
         self.rebuilds = 0
         #: rebuilds whose migration travelled in the halo's messages
@@ -85,68 +73,6 @@ class Exchange:
                 f"too many ranks ({self.dec.size}) for this scene; use fewer")
 
     # ------------------------------------------------------------------ rebuilds
-    def rebuild_due(self, fluid: ParticleSet, dt_next: float, moving_walls=None,
-                    wall_speed=0.0, frame=None) -> bool:
-        """Global: could a listed pair be missed before the end of the next step?
-        The largest displacements and speeds are reduced over all ranks
-        separately, so the answer is that of a serial run. With
-        ``moving_walls``, their displacement and speed count too (a fluid-wall
-        pair is safe while neither moved more than half the skin); ``frame``:
-        see :meth:`measures`."""
-        local = self.measures(fluid, moving_walls, wall_speed, frame)
-        self.dec.cart.Allreduce(self.MPI.IN_PLACE, local, op=self.MPI.MAX)
-        return self.due(local, dt_next)
-
-    def measures(self, fluid: ParticleSet, moving_walls=None, wall_speed=0.0, frame=None):
-        """This rank's [layout changed, largest displacement since the last
-        build, largest speed, the same two in ``frame``, the frame's
-        displacement since the last build] (fluid, and ``moving_walls`` if
-        given), whose maxima over ranks :meth:`due` decides on.
-
-        ``frame``: (displacement since the last build, velocity, the walls'
-        fastest speed in it) of a frame that every wall moves with (the
-        sloshing tank), or None. A pair is missed
-        only if its two particles moved apart by more than the skin, and
-        |d_i - d_j| <= |d_i - D| + |d_j - D| for any common D: the lists hold
-        while every particle is within half the skin of where the last build
-        found it, or of that place moved by the frame's D. Water that sways
-        with its tank is then not counted as moving; water that runs against
-        it is, in the fixed frame. ``wall_speed``: the walls' fastest speed."""
-        if self.layout_changed or self.pos_at_build is None:
-            return np.array([1.0, 0.0, 0.0, 0.0, 0.0, 0.0])
-        (sx, sy), (ux, uy), frame_speed = (frame if frame is not None
-                                           else ((0.0, 0.0), (0.0, 0.0), wall_speed))
-        largest = np.zeros(4)   # squared: displacement, speed; the same in the frame
-        neighbours.displacement_measures(fluid.pos, self.pos_at_build, fluid.vel,
-                                         fluid.n_owned, sx, sy, ux, uy, largest)
-        out = np.zeros(6)
-        out[1:5] = np.sqrt(largest)
-        if moving_walls is not None and len(moving_walls):
-            walls = np.zeros(4)
-            neighbours.displacement_measures(moving_walls.pos, self.walls_at_build,
-                                             moving_walls.vel, len(moving_walls), sx, sy,
-                                             ux, uy, walls)
-            out[1] = max(out[1], math.sqrt(walls[0]))
-            out[3] = max(out[3], math.sqrt(walls[2]))
-            out[2] = max(out[2], wall_speed)
-            out[4] = max(out[4], frame_speed)
-        out[5] = math.hypot(sx, sy)
-        return out
-
-    def due(self, largest, dt_next: float) -> bool:
-        """The rebuild decision from the maxima over ranks of :meth:`measures`
-        (taken since: particles added or removed after them count too)."""
-        if self.layout_changed or largest[0] > 0.0:
-            self.moved = math.inf
-            return True
-        _, moved, speed, frame_moved, frame_speed, shift = largest.tolist()
-        # how far any particle can be from where the last build found it, in
-        # the fixed frame (the slabs do not move with the frame)
-        self.moved = min(moved, frame_moved + shift)
-        half = 0.5 * self.skin
-        return (moved + 1.5 * speed * dt_next > half
-                and frame_moved + 1.5 * frame_speed * dt_next > half)
-
     def _measure_cost(self, seconds: float, units: float, evaluations: int) -> None:
         """Update this rank's cost (seconds per particle-evaluation) from the
         evaluator's running totals, once a window of
@@ -165,7 +91,7 @@ class Exchange:
         self.cost = window if not math.isfinite(self.cost) else 0.5 * (self.cost + window)
 
     def rebuild(self, fluid: ParticleSet, walls: ParticleSet, walls_move: bool,
-                order=None, work=None) -> None:
+                moved: float = math.inf, order=None, work=None) -> None:
         """Rebalance if needed, migrate, put the owned fluid in the order
         ``order(pos, ids, n_owned)`` gives (a permutation, e.g. the spatial
         order), and rebuild the halos. Fixed
@@ -204,7 +130,7 @@ class Exchange:
         walls_changed = rebalance or walls_move or not self.walls_ready
         # every particle is still in its slab or a neighbour one, and not within
         # a halo width of that one's far edge
-        wide = max(self.fluid_halo.width, self.wall_halo.width) + self.moved
+        wide = max(self.fluid_halo.width, self.wall_halo.width) + moved
         nearby = (not rebalance and self.walls_ready and not self.dec.isolated
                   and self.dec.narrowest_slab() > wide)
         if nearby:
@@ -227,24 +153,8 @@ class Exchange:
                      + ("; further rebalances are counted in the summary"
                         if self.rebalances == self.LOGGED_REBALANCES else ""))
         self.walls_ready = True
-        self.pos_at_build = fluid.pos[: fluid.n_owned].copy()
-        self.walls_at_build = walls.pos.copy()
-        self.layout_changed = False
-        self.moved = math.inf
         self.rebuilds += 1
         self.seconds += time.perf_counter() - started
-
-    def build_positions(self, fluid: ParticleSet, walls: ParticleSet, walls_move: bool):
-        """(fluid, walls) positions of the owned particles when the lists in use
-        were built (the current ones where a rebuild is due anyway, or for walls
-        that do not move): what a restart needs to rebuild the same lists."""
-        n, nw = fluid.n_owned, walls.n_owned
-        if self.layout_changed or self.pos_at_build is None or len(self.pos_at_build) != n:
-            at_build = fluid.pos[:n]
-        else:
-            at_build = self.pos_at_build
-        wall_at_build = self.walls_at_build[:nw] if walls_move else walls.pos[:nw]
-        return at_build, wall_at_build
 
     def refresh(self, fluid: ParticleSet) -> None:
         self.fluid_halo.refresh(fluid)

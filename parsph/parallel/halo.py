@@ -22,9 +22,14 @@ import time
 
 import numpy as np
 
-from ..kernels.copies import REFRESH_WIDTH, gather_refresh, scatter_refresh
+from .. import fields
+from ..kernels.copies import gather_refresh, scatter_refresh
 from ..particles import ParticleSet
 from . import rows
+
+# the refresh kernels copy these fields, in this order (a change to the
+# registry's refreshed fields must change them too)
+assert tuple(f.name for f in fields.refreshed()) == ("pos", "vel", "rho")
 
 
 class Halo:
@@ -39,7 +44,7 @@ class Halo:
         #: the particles' ``layout`` when this halo was built
         self.built_layout = None
         # a refresh's message buffers, sized at each build: out to each side, in from each
-        self._buffers = tuple(np.empty((0, REFRESH_WIDTH)) for _ in range(4))
+        self._buffers = tuple(np.empty((0, 1)) for _ in range(4))
 
     def _exchange_rows(self, to_left: np.ndarray, to_right: np.ndarray):
         """Send rows left and right; receive the rows from each side, however
@@ -131,10 +136,9 @@ class Halo:
     def _built(self, particles: ParticleSet) -> None:
         """Record the layout the send lists index, and size the refresh buffers."""
         self.built_layout = particles.layout
-        self._buffers = (np.empty((len(self.send_left), REFRESH_WIDTH)),
-                         np.empty((len(self.send_right), REFRESH_WIDTH)),
-                         np.empty((self.n_from_left, REFRESH_WIDTH)),
-                         np.empty((self.n_from_right, REFRESH_WIDTH)))
+        width = fields.refresh_width(particles.dim)
+        self._buffers = tuple(np.empty((k, width)) for k in (
+            len(self.send_left), len(self.send_right), self.n_from_left, self.n_from_right))
 
     def build(self, particles: ParticleSet) -> None:
         """Drop old halo copies and receive new ones (after migration): every
@@ -177,7 +181,7 @@ class Halo:
                                "since the halo was built")
         started = time.perf_counter()
         to_left, to_right, from_left, from_right = self._buffers
-        # one message each way: rows of (x, y, vx, vy, rho)
+        # one message each way: rows of (position, velocity, density)
         gather_refresh(self.send_left, particles.pos, particles.vel, particles.rho, to_left)
         gather_refresh(self.send_right, particles.pos, particles.vel, particles.rho, to_right)
         cart, dec = self.dec.cart, self.dec

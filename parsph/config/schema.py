@@ -1,0 +1,238 @@
+"""The case schema: every key a case may hold, as frozen dataclasses.
+
+Each field gives its default, its unit and what values are allowed (the
+helpers of :mod:`parsph.config.keys`); the boundary methods' names come from
+:mod:`parsph.boundary.catalogue`, which imports no numba.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import typing
+from dataclasses import dataclass
+
+from ..boundary.catalogue import DEFAULT as DEFAULT_METHOD
+from ..boundary.catalogue import METHODS
+from ..boundary.catalogue import describe as describe_methods
+from .engine import describe_keys
+from .keys import AUTO, flag, interval, items, named, number, point, section, text
+
+#: time schemes (:mod:`parsph.integrate`)
+SCHEMES = ("predictor_corrector", "kick_drift_kick")
+
+
+@dataclass(frozen=True)
+class TimeConfig:
+    end: float = number(1.0, "simulated end time, s", gt=0.0)
+    dt: typing.Union[float, str] = number(
+        AUTO, "time step, s, or 'auto' for the stable step taken each step", gt=0.0, auto=True)
+    cfl: float = number(0.25, "Courant number of the acoustic-viscous limit dt <= cfl h / (c + h mu)",
+                        gt=0.0, le=1.0)
+    force_factor: float = number(0.25, "factor of the force limit dt <= force_factor sqrt(h / |a|)",
+                                 gt=0.0, le=1.0)
+    scheme: str = text(
+        "predictor_corrector", "time integration: 'predictor_corrector' (the seed paper, "
+        "Monaghan 1989: two evaluations of the rates per step) or 'kick_drift_kick' "
+        "(velocity Verlet: one evaluation per step)",
+        choices=SCHEMES)
+
+
+@dataclass(frozen=True)
+class ParticleConfig:
+    dx: float = number(dataclasses.MISSING, "initial fluid particle spacing, m", gt=0.0)
+    h_factor: float = number(1.3, "smoothing length h = h_factor dx", ge=0.5, le=3.0)
+    kernel: str = text("cubic_spline", "smoothing kernel, support 2h",
+                       choices=("cubic_spline", "wendland_c2"))
+    wall_clearance: typing.Union[float, str] = number(
+        AUTO, "no water particle is created closer than this to a wall line, m; 'auto' = dx / 2",
+        gt=0.0, auto=True)
+    skin: float = number(0.3, "Verlet-list skin in units of h (lists are rebuilt when a particle "
+                         "has moved half of it); 0 rebuilds them at every evaluation", ge=0.0,
+                         le=2.0)
+
+
+@dataclass(frozen=True)
+class PhysicsConfig:
+    gravity: float = number(9.81, "gravitational acceleration, m/s^2, acting along -y", ge=0.0)
+    rho0: float = number(1000.0, "reference density, kg/m^3", gt=0.0)
+    gamma: float = number(7.0, "Tait exponent", gt=1.0)
+    sound_speed_factor: float = number(
+        10.0, "c0 = sound_speed_factor sqrt(2 g depth)", gt=0.0)
+    depth: typing.Union[float, str] = number(
+        AUTO, "water depth in c0 and D, m; 'auto' = height of the water's top above the lowest wall",
+        gt=0.0, auto=True)
+    alpha: float = number(0.01, "Monaghan artificial viscosity, linear term", ge=0.0)
+    viscosity: float = number(
+        0.0, "kinematic viscosity of the laminar viscous term (Morris et al. 1997), m^2/s; "
+        "0 = off (inviscid, the seed paper); water at 20 C: 1.0e-6", ge=0.0)
+    beta: float = number(0.0, "Monaghan artificial viscosity, quadratic term", ge=0.0)
+    density_diffusion: float = number(
+        0.0, "delta of the delta-SPH density diffusion (Molteni & Colagrossi 2009, hydrostatic "
+        "part removed as Fourtakas et al. 2019); 0 = off, 0.1 is usual", ge=0.0, le=1.0)
+
+
+@dataclass(frozen=True)
+class BoundaryConfig:
+    method: str = text(DEFAULT_METHOD, describe_methods(), choices=tuple(METHODS))
+    spacing: typing.Union[float, str] = number(
+        AUTO, "wall-particle spacing, m; 'auto' = " + ", ".join(
+            f"{m.spacing_in_dx:g} dx ({m.name})" for m in METHODS.values()),
+        gt=0.0, auto=True)
+    layers: typing.Union[float, str] = number(
+        AUTO, "layers of wall particles behind each wall (methods with layers); 'auto' = "
+        "enough to fill 2h",
+        ge=1, le=10, auto=True, integer=True)
+    r0: typing.Union[float, str] = number(
+        AUTO, "Lennard-Jones cut-off, m; 'auto' = the wall-particle spacing", gt=0.0, auto=True)
+    strength: typing.Union[float, str] = number(
+        AUTO, "Lennard-Jones D, m^2/s^2; 'auto' = 2 g depth (the paper's D ~ v^2)",
+        gt=0.0, auto=True)
+    p1: float = number(4.0, "Lennard-Jones repulsive exponent", gt=0.0)
+    slip: str = text("free", "the laminar viscous term at the walls: 'free' (free slip, no "
+                     "wall drag) or 'no_slip' (the wall particles' velocity, the wall's, enters "
+                     "the term; dummy and dynamic walls, with physics.viscosity > 0)",
+                     choices=("free", "no_slip"))
+    p2: float = number(2.0, "Lennard-Jones attractive exponent (p2 < p1)", gt=0.0)
+
+
+@dataclass(frozen=True)
+class WallConfig:
+    start: tuple = point(doc="first end of the wall, [x, y] m")
+    end: typing.Optional[tuple] = point(
+        None, "second end of the wall, [x, y] m (or give angle and length)", optional=True)
+    angle: typing.Optional[float] = number(
+        None, "direction from start, degrees anticlockwise from +x (with length)",
+        ge=-360.0, le=360.0)
+    length: typing.Optional[float] = number(None, "length from start, m (with angle)", gt=0.0)
+    side: str = text("auto", "side of the wall the water is on, looking from start to end: "
+                     "'left', 'right', or 'auto' (towards the middle of the water)",
+                     choices=("auto", "left", "right"))
+    motion: str = text("", "name of an entry of 'motions' that moves this wall; empty = fixed")
+    name: str = text("", "label for messages and output")
+
+
+@dataclass(frozen=True)
+class MotionConfig:
+    kind: str = text(dataclasses.MISSING, "'constant' (velocity for a duration, then rest) or "
+                     "'sine' (amplitude sin(2 pi frequency t))", choices=("constant", "sine"))
+    velocity: tuple = point((0.0, 0.0), "constant: the velocity [u, v], m/s")
+    start: float = number(0.0, "constant: when the motion starts, s", ge=0.0)
+    duration: float = number(1e30, "constant: how long it lasts, s", gt=0.0)
+    amplitude: tuple = point((0.0, 0.0), "sine: velocity amplitude [A_u, A_v], m/s")
+    frequency: float = number(1.0, "sine: frequency f, Hz", gt=0.0)
+    ramp: float = number(0.0, "sine: the amplitude grows linearly over this time; constant: "
+                         "the velocity does (a smooth start instead of an impulsive one), "
+                         "s; 0 = off", ge=0.0)
+
+
+@dataclass(frozen=True)
+class FluidBlockConfig:
+    x: tuple = interval(doc="[x_min, x_max] of the water block, m")
+    y: tuple = interval(doc="[y_min, y_max] of the water block, m")
+    hump_height: float = number(0.0, "height of a half-sine hump on the block's top, m", ge=0.0)
+    hump_x: typing.Optional[tuple] = interval(None, "[start, end] of the hump, m", optional=True)
+    name: str = text("", "label for messages")
+
+
+@dataclass(frozen=True)
+class DomainConfig:
+    x: typing.Optional[tuple] = interval(
+        None, "[x_min, x_max], m; fluid leaving it is removed; default: walls and water plus 2h",
+        optional=True)
+    y: typing.Optional[tuple] = interval(
+        None, "[y_min, y_max], m; default: from 2h below the lowest wall, open above",
+        optional=True)
+
+
+@dataclass(frozen=True)
+class OutputConfig:
+    interval: float = number(0.01, "simulated time between snapshots, s", gt=0.0)
+    path: str = text("", "HDF5 output file; default: <case name>.h5 in the working directory")
+    progress: typing.Union[bool, str] = flag(
+        AUTO, "progress line on the terminal: true, false or 'auto' (when stderr is a terminal)",
+        auto=True)
+    overwrite: bool = flag(False, "replace an existing output file (otherwise the run is "
+                           "refused before any work; also --overwrite)")
+    precision: str = text("double", "snapshot fields in 'double' (float64) or 'single' "
+                          "(float32; the latest state is also kept in double in /restart, "
+                          "so the run can be continued from its last snapshot)",
+                          choices=("double", "single"))
+
+
+@dataclass(frozen=True)
+class ParallelConfig:
+    rebalance: float = number(
+        0.01, "move the slab edges when the busiest rank has more than (1 + rebalance) "
+        "times the mean work (its fluid particles times its measured seconds per particle; "
+        "ranks wait for the busiest at every step, and moving the edges costs little)",
+        gt=0.0)
+
+
+@dataclass(frozen=True)
+class GuardConfig:
+    enabled: bool = flag(True, "check the fluid after every step and stop the run, with the last "
+                         "good state written, when one of the checks below fails")
+    density_band: float = number(
+        0.3, "stop when a fluid density leaves rho0 (1 +- density_band); weakly compressible "
+        "flow stays within about 0.01; 0.3 is DualSPHysics' valid range for water, "
+        "700 to 1300 kg/m^3", gt=0.0, lt=1.0)
+    max_speed: typing.Union[float, str] = number(
+        AUTO, "stop when a fluid particle is faster than this, m/s; 'auto' = c0 (Mach 1)",
+        gt=0.0, auto=True)
+    dt_floor: typing.Union[float, str] = number(
+        AUTO, "stop when the automatic time step falls below this, s; 'auto' = 1/100 of the "
+        "stable step at the start", gt=0.0, auto=True)
+    outflow_per_step: float = number(
+        0.01, "stop when more than this fraction of the initial fluid particles leaves the "
+        "domain in one step", gt=0.0, le=1.0)
+    wall_crossing: bool = flag(True, "stop when a fluid particle goes through a wall in a "
+                               "step: across its line (a row of particles on the line), or "
+                               "beyond its first layer of particles (walls of layers); water "
+                               "going round a wall's end is not stopped")
+
+
+@dataclass(frozen=True)
+class PressureProbeConfig:
+    name: str = text(dataclasses.MISSING, "probe name (its dataset in /probes)")
+    at: tuple = point(doc="where, [x, y] m; on a wall, the pressure a sensor there reads")
+    motion: str = text("", "name of an entry of 'motions' the probe rides with (at is then "
+                       "where it starts); empty = fixed")
+
+
+@dataclass(frozen=True)
+class ElevationProbeConfig:
+    name: str = text(dataclasses.MISSING, "probe name (its dataset in /probes)")
+    x: float = number(dataclasses.MISSING, "where the free-surface height is measured, m")
+    motion: str = text("", "name of an entry of 'motions' the probe rides with (x is then "
+                       "where it starts); empty = fixed")
+
+
+@dataclass(frozen=True)
+class ProbesConfig:
+    interval: float = number(0.0, "simulated time between samples, s; 0 = every step "
+                             "(sampled at the first step end at or past each time)", ge=0.0)
+    pressure: list = items(PressureProbeConfig, "SPH-interpolated pressure at points")
+    elevation: list = items(ElevationProbeConfig, "free-surface height at x")
+
+
+@dataclass(frozen=True)
+class CaseConfig:
+    name: str = text("case", "case name")
+    time: TimeConfig = section(TimeConfig)
+    particles: ParticleConfig = section(ParticleConfig)
+    physics: PhysicsConfig = section(PhysicsConfig)
+    boundary: BoundaryConfig = section(BoundaryConfig)
+    walls: list = items(WallConfig, "straight walls of boundary particles")
+    motions: dict = named(MotionConfig, "prescribed wall motions, by name")
+    fluid: list = items(FluidBlockConfig, "rectangular blocks of water", min_items=1)
+    domain: DomainConfig = section(DomainConfig)
+    output: OutputConfig = section(OutputConfig)
+    parallel: ParallelConfig = section(ParallelConfig)
+    guard: GuardConfig = section(GuardConfig)
+    probes: ProbesConfig = section(ProbesConfig, "pressure and surface probes sampled during "
+                                   "the run")
+
+
+def describe_schema() -> str:
+    """All keys with their defaults and meaning, for ``parsph --keys``."""
+    return describe_keys(CaseConfig)

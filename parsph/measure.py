@@ -1,0 +1,254 @@
+"""Measures of a run's output file against references that do not come from the code.
+
+Each scene of cases/ has its measure here, used by the validation scripts
+(scripts/dam_break_front.py, still_water_check.py, wave_maker_bore.py,
+wave_gauge.py, gravity_wave_crests.py), the error-against-run-time study
+(scripts/study.py) and the physics tests. They read any output file, written
+by any number of ranks; the measurements on one snapshot's arrays that they
+build on are in :mod:`parsph.analysis`. The ``*_errors`` functions give the
+study's (errors, measured values) of one run.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from . import analysis
+from .analysis import (displacement, front_errors, hydrostatic_errors, read_reference,
+                       surface_elevations, surface_profile, surge_front, wall_displacement)
+from .io import read_attrs, read_snapshot, read_times, snapshot_names
+
+# --------------------------------------------------------------------------- dam break
+
+#: the dam break's front is compared with the experiment up to T = t sqrt(g / a) = 3.3
+T_MAX = 3.3
+
+
+def front_history(path):
+    par = read_attrs(path, "parameters")
+    times, fronts = [], []
+    for name in snapshot_names(path):
+        snap = read_snapshot(path, name, sort_by_id=False)
+        times.append(float(snap["time"]))
+        fronts.append(surge_front(snap, 2.0 * par["h"]))
+    return np.array(times), np.array(fronts), par
+
+
+def dam_break_front(path, width=0.3):
+    """The surge front of every snapshot against Martin & Moyce (1952) up to
+    ``T_MAX``: its RMS error in Z = x / a, raw and after the best time shift."""
+    t, x, par = front_history(path)
+    ref = read_reference()
+    keep = ref["T"] <= T_MAX
+    raw, shift, shifted = front_errors(t, x, width, par["gravity"], ref["T"][keep], ref["Z"][keep])
+    return {"t": t, "x": x, "raw": raw, "shift": shift, "shifted": shifted, "ref": ref,
+            "width": width, "gravity": par["gravity"]}
+
+
+def pressure_noise(path, t0, t1):
+    """The mean over the snapshots in [t0, t1] of the fluid's particle-to-particle
+    pressure noise (:func:`parsph.analysis.pressure_noise`), relative to
+    rho0 g depth."""
+    par = read_attrs(path, "/parameters")
+    values = [analysis.pressure_noise(read_snapshot(path, k), float(par["h"]),
+                                      int(par["kernel"]))
+              for k, t in enumerate(read_times(path)) if t0 - 1e-9 <= t <= t1 + 1e-9]
+    if not values:
+        return float("nan")
+    return float(np.mean(values)) / (float(par["rho0"]) * float(par["gravity"]) *
+                                     float(par["depth"]))
+
+
+def dam_break_errors(path):
+    r = dam_break_front(path)
+    return ({"front_rms_raw": r["raw"], "front_rms_shifted": r["shifted"]},
+            {"shift_T": r["shift"], "pressure_noise": pressure_noise(path, 0.1, 0.5),
+             # the front's history, for the estimate of the converged front (not written)
+             "_front": (r["t"], r["x"] / r["width"], r["width"], r["gravity"])})
+
+
+# --------------------------------------------------------------------------- still water
+
+def still_water_check(path, settle=0.5):
+    """Per snapshot: the largest displacement (in dx) of all fluid particles and
+    of the bulk (deeper than 2h at the start), the pressure's relative L2 error
+    against rho0 g (H - y) and the bottom row's; returns (rows, the rows from
+    ``settle`` on)."""
+    par = read_attrs(path, "parameters")
+    dx = par["dx"]
+    first = read_snapshot(path, 0)
+    fluid = first["kind"] == 0
+    y0 = first["position"][fluid, 1]
+    surface = y0.max() + 0.5 * dx
+    bulk = y0 < surface - 2.0 * par["h"]
+    rows = []
+    for name in snapshot_names(path):
+        snap = read_snapshot(path, name)
+        d = displacement(first, snap) / dx
+        err = hydrostatic_errors(snap, par["rho0"], par["gravity"], surface, dx)
+        lowest = snap["position"][snap["kind"] == 0, 1].min()
+        rows.append({"time": float(snap["time"]), "max_disp": float(d.max()),
+                     "max_disp_bulk": float(d[bulk].max()),
+                     "l2": err["l2"], "bottom_error": err["bottom_error"],
+                     "lowest_fluid_y": float(lowest)})
+    settled = [r for r in rows if r["time"] >= settle]
+    return rows, settled
+
+
+def still_water_errors(path, settle=0.5):
+    rows, settled = still_water_check(path, settle)
+    if not settled:
+        raise ValueError(f"no snapshot after {settle:g} s")
+    return ({"pressure_l2": max(r["l2"] for r in settled)},
+            {"bottom_error": max((r["bottom_error"] for r in settled), key=abs),
+             "max_disp_dx": max(r["max_disp"] for r in rows)})
+
+
+# --------------------------------------------------------------------------- wave maker
+
+def piston_bore(U, h0, g=9.81):
+    """(h1, W) of the shallow-water piston problem: the root h1 > h0 of
+    (h1 U / (h1 - h0))^2 = g h1 (h1 + h0) / (2 h0), by bisection."""
+    def excess(h1):
+        return (h1 * U / (h1 - h0)) ** 2 - g * h1 * (h1 + h0) / (2.0 * h0)
+    lo, hi = h0 * (1.0 + 1e-12), h0 + 100.0 * U * U / g + 10.0 * h0
+    for _ in range(200):
+        mid = 0.5 * (lo + hi)
+        lo, hi = (mid, hi) if excess(mid) > 0.0 else (lo, mid)
+    h1 = 0.5 * (lo + hi)
+    return h1, h1 * U / (h1 - h0)
+
+
+def wave_maker_bore(path, h0=0.05, t0=0.2, t1=0.3, floor_end=0.5):
+    """The bore ahead of the plate over [t0, t1]: its front, the largest x on the
+    floor where the surface stands above 1.5 h0; its height h1, the median
+    surface between 3 cm ahead of the plate and 3 cm behind the front, averaged;
+    its speed W, the slope of a straight line fitted to the fronts."""
+    par = read_attrs(path, "parameters")
+    dx, radius = par["dx"], 2.0 * par["h"]
+    times, fronts, heights = [], [], []
+    for name in snapshot_names(path):
+        snap = read_snapshot(path, name)
+        t = float(snap["time"])
+        if not (t0 - 1e-9 <= t <= t1 + 1e-9):
+            continue
+        plate_x = snap["position"][snap["kind"] == 2, 0].mean()
+        bins, top = surface_profile(snap, plate_x, floor_end, dx, radius)
+        above = np.flatnonzero(top > 1.5 * h0)
+        if len(above) == 0:
+            continue
+        front = bins[above[-1]] + dx
+        plateau = top[(bins > plate_x + 0.03) & (bins < front - 0.03)]
+        times.append(t)
+        fronts.append(front)
+        heights.append(float(np.nanmedian(plateau)) if len(plateau) else np.nan)
+    times, fronts = np.array(times), np.array(fronts)
+    W = float(np.polyfit(times, fronts, 1)[0])
+    return {"h1": float(np.nanmean(heights)), "W": W, "times": times, "fronts": fronts,
+            "heights": np.array(heights)}
+
+
+def wave_maker_errors(path, U=0.8, h0=0.05):
+    h1, W = piston_bore(U, h0)
+    r = wave_maker_bore(path, h0=h0)
+    if not (math.isfinite(r["h1"]) and math.isfinite(r["W"])):
+        raise ValueError("no bore found over 0.2-0.3 s")
+    return ({"h1_error": abs(r["h1"] / h1 - 1.0), "W_error": abs(r["W"] / W - 1.0)},
+            {"h1": r["h1"], "W": r["W"]})
+
+
+# --------------------------------------------------------------------------- sloshing
+
+def gauge_history(path, xs, moving=False):
+    """Wave gauges: the surface elevation at each of ``xs`` at every snapshot
+    (the top of the bulk fluid within dx of x), riding with the moving walls
+    when ``moving``; returns (times, array of one row per snapshot)."""
+    par = read_attrs(path, "parameters")
+    names = snapshot_names(path)
+    first = read_snapshot(path, names[0])
+    times, rows = [], []
+    for name in names:
+        snap = first if name == names[0] else read_snapshot(path, name)
+        shift = wall_displacement(snap, first)[0] if moving else 0.0
+        times.append(float(snap["time"]))
+        # the bulk of the water found once per snapshot, for all gauges
+        rows.append(surface_elevations(snap, [x + shift for x in xs], par["dx"],
+                                       2.0 * par["h"]))
+    return np.array(times), np.array(rows)
+
+
+def dominant_frequency(t, s, band=(0.3, 1.0), step=1e-4):
+    """The frequency in ``band`` whose least-squares fit a cos + b sin + c explains
+    most of the signal, scanned at ``step`` Hz: robust to the weaker higher
+    modes a push also excites; returns (f, amplitude)."""
+    ok = np.isfinite(s)
+    t, s = t[ok], s[ok]
+    best, best_f = -1.0, float("nan")
+    for f in np.arange(band[0], band[1], step):
+        m = np.column_stack([np.cos(2 * np.pi * f * t), np.sin(2 * np.pi * f * t),
+                             np.ones_like(t)])
+        coef, *_ = np.linalg.lstsq(m, s, rcond=None)
+        explained = math.hypot(coef[0], coef[1])
+        if explained > best:
+            best, best_f = explained, float(f)
+    return best_f, best
+
+
+def sloshing_frequency(width=1.0, depth=0.15, g=9.81):
+    """First natural frequency of a tank, linear theory: omega^2 = g k tanh(k h), k = pi / L."""
+    k = math.pi / width
+    return math.sqrt(g * k * math.tanh(k * depth)) / (2 * math.pi)
+
+
+def sloshing_errors(path):
+    t, eta = gauge_history(path, [0.05, 0.95], moving=True)
+    keep = t > 0.5
+    # the first mode is antisymmetric: left minus right doubles it and cancels the even modes
+    f, amplitude = dominant_frequency(t[keep], eta[keep, 0] - eta[keep, 1])
+    return ({"f1_error": abs(f / sloshing_frequency() - 1.0)},
+            {"f1_hz": f, "amplitude": amplitude})
+
+
+# --------------------------------------------------------------------------- gravity wave
+
+def crests(path, t, centre=1.5, gap=0.1):
+    """The crest on each side of ``centre`` at the snapshot nearest ``t``: the
+    highest point of the surface more than ``gap`` from the centre."""
+    par = read_attrs(path, "parameters")
+    times = read_times(path)
+    snap = read_snapshot(path, snapshot_names(path)[int(np.argmin(np.abs(times - t)))])
+    bins, top = surface_profile(snap, 0.0, 2 * centre, par["dx"], 2.0 * par["h"])
+    x = bins + 0.5 * par["dx"]
+    left = (x < centre - gap) & np.isfinite(top)
+    right = (x > centre + gap) & np.isfinite(top)
+    kl = np.flatnonzero(left)[np.argmax(top[left])]
+    kr = np.flatnonzero(right)[np.argmax(top[right])]
+    return {"time": float(snap["time"]), "left_height": float(top[kl]),
+            "right_height": float(top[kr]), "left_distance": float(centre - x[kl]),
+            "right_distance": float(x[kr] - centre)}
+
+
+def gravity_wave_crests(path, t=0.55, centre=1.5, depth=0.15, g=9.81):
+    """The crests at ``t``, their asymmetry, and their speed from the crests at
+    the earliest snapshot after 0.2 s, with the long-wave speeds to compare."""
+    late = crests(path, t, centre)
+    times = read_times(path)
+    early_t = float(times[times >= 0.2][0])
+    early = crests(path, early_t, centre)
+    dt = late["time"] - early["time"]
+    speed_l = (late["left_distance"] - early["left_distance"]) / dt
+    speed_r = (late["right_distance"] - early["right_distance"]) / dt
+    a = 0.5 * (late["left_height"] + late["right_height"]) - depth
+    return {**late, "height_asymmetry": late["left_height"] - late["right_height"],
+            "position_asymmetry": late["left_distance"] - late["right_distance"],
+            "speed_left": speed_l, "speed_right": speed_r, "amplitude": a,
+            "sqrt_gh": math.sqrt(g * depth), "sqrt_g_h_a": math.sqrt(g * (depth + a)),
+            "from_time": early["time"]}
+
+
+def gravity_wave_errors(path, t=0.55):
+    r = gravity_wave_crests(path, t)
+    return ({"height_asymmetry": abs(r["height_asymmetry"])},
+            {"crest_speed": 0.5 * (r["speed_left"] + r["speed_right"])})
