@@ -40,8 +40,7 @@
 # At this dx over the main job's 1 s on 2 ranks it took 166 s against 246 s,
 # the elevations at the walls within 4 mm RMS of the predictor-corrector's
 # (ranges 0.34 and 0.45 m), largest density deviation 0.160 against 0.148; at
-# dx = 5 mm it also runs to 5 s (0.182). Dynamic walls need
-# --set time.scheme=predictor_corrector.
+# dx = 5 mm it also runs to 5 s (0.182).
 # The paper's settings: --set physics.sound_speed_factor=10
 #                       --set physics.density_diffusion=0
 #                       --set time.scheme=predictor_corrector

@@ -14,9 +14,13 @@ import numpy as np
 
 from .kernels import eos
 from .kernels.pairs import FLUID_PAIRS, pair_rates
+from .kernels.records import PairMode, Rates
 from .kernels.state import WIDTH, pack_fluid
 from .neighbour_lists import VerletList
 from .particles import ParticleSet
+
+#: the fluid-fluid sums: the rates are set (gravity and diffusion included)
+FLUID = PairMode(FLUID_PAIRS, False)
 
 
 class RateEvaluator:
@@ -92,13 +96,16 @@ class RateEvaluator:
             pack_fluid(n_owned, n_all, *args)
         near = self.fluid_list
         pair_rates(n_owned, self.state, self.state, near.count, near.table, self.kern,
-                   self.visc, self.flow, FLUID_PAIRS, False, self.drho_dt, self.acc,
-                   self.mu_max)
+                   self.visc, self.flow, FLUID, self.rates())
         if self.boundary is not None:
             self.boundary.add_rates(fluid, self)
         self.seconds += time.perf_counter() - started
         self.units += n_owned
         self.evaluations += 1
+
+    def rates(self) -> Rates:
+        """The owned fluid's rate arrays, as the pair loop takes them."""
+        return Rates(self.drho_dt, self.acc, self.mu_max)
 
     def fluid_pressure(self, fluid: ParticleSet) -> np.ndarray:
         """Tait pressure of the owned fluid now (the same bits as in the rows)."""

@@ -32,11 +32,15 @@ def budget(comm, par, fluid, boundary) -> dict:
     local = budgets.fluid_budget(f.n_owned, f.pos, f.vel, f.rho, f.mass, par.rho0, par.c0,
                                  par.gamma, 0.0, -par.gravity)
     walls = boundary.energy(f) if boundary is not None else 0.0
+    # one reduction: the fluid's vector, then the walls' energy and the count
     tot = total(comm, np.append(local, [walls, f.n_owned]))
-    energy = tot[3] + tot[4] + tot[5] + tot[6]
-    return {"fluid_mass": tot[0], "momentum": tot[1:3], "kinetic_energy": tot[3],
-            "potential_energy": tot[4], "elastic_energy": tot[5], "wall_energy": tot[6],
-            "total_energy": energy, "fluid_count": int(tot[7])}
+    out = budgets.fluid_totals(tot[:budgets.WIDTH])
+    wall_energy, count = tot[budgets.WIDTH:]
+    out["wall_energy"] = wall_energy
+    out["total_energy"] = (out["kinetic_energy"] + out["potential_energy"]
+                           + out["elastic_energy"] + wall_energy)
+    out["fluid_count"] = int(count)
+    return out
 
 
 def output_path(case: CaseConfig, override=None, overwrite: bool = False) -> Path:

@@ -33,6 +33,7 @@ from .motion import common_motion, fastest_wall
 #: largest displacement since the last build, largest speed, the same two in
 #: the frame, the frame's displacement since the last build
 MEASURES = ("layout_changed", "moved", "speed", "frame_moved", "frame_speed", "frame_shift")
+LAYOUT, MOVED, SPEED, FRAME_MOVED, FRAME_SPEED, FRAME_SHIFT = range(len(MEASURES))
 
 
 class NeighbourSchedule:
@@ -69,7 +70,9 @@ class NeighbourSchedule:
         """This rank's measures (:data:`MEASURES`) of the fluid and, in a scene
         with moving walls, the walls, at time t (walls where they are then)."""
         if self.layout_changed or self.pos_at_build is None:
-            return np.array([1.0, 0.0, 0.0, 0.0, 0.0, 0.0])
+            out = np.zeros(len(MEASURES))
+            out[LAYOUT] = 1.0
+            return out
         wall_speed = fastest_wall(self.motions, t) if self.walls_move else 0.0
         if self.frame is None:
             (sx, sy), (ux, uy), frame_speed = (0.0, 0.0), (0.0, 0.0), wall_speed
@@ -77,20 +80,24 @@ class NeighbourSchedule:
             (sx, sy) = self.frame.displacement(t) - self.frame_at_build
             (ux, uy) = velocity = self.frame.velocity(t)
             frame_speed = fastest_wall(self.motions, t, velocity)
-        largest = np.zeros(4)   # squared: displacement, speed; the same in the frame
+        # squared: displacement, speed; the same in the frame
+        largest = np.zeros(neighbours.MEASURES_WIDTH)
         neighbours.displacement_measures(fluid.pos, self.pos_at_build, fluid.vel,
                                          fluid.n_owned, sx, sy, ux, uy, largest)
+        fluid_moved, fluid_speed, fluid_frame_moved, fluid_frame_speed = np.sqrt(largest)
         out = np.zeros(len(MEASURES))
-        out[1:5] = np.sqrt(largest)
+        out[MOVED], out[SPEED] = fluid_moved, fluid_speed
+        out[FRAME_MOVED], out[FRAME_SPEED] = fluid_frame_moved, fluid_frame_speed
         if self.walls_move and len(walls):
-            moving = np.zeros(4)
+            moving = np.zeros(neighbours.MEASURES_WIDTH)
             neighbours.displacement_measures(walls.pos, self.walls_at_build, walls.vel,
                                              len(walls), sx, sy, ux, uy, moving)
-            out[1] = max(out[1], math.sqrt(moving[0]))
-            out[3] = max(out[3], math.sqrt(moving[2]))
-            out[2] = max(out[2], wall_speed)
-            out[4] = max(out[4], frame_speed)
-        out[5] = math.hypot(sx, sy)
+            out[MOVED] = max(out[MOVED], math.sqrt(moving[neighbours.DISPLACED]))
+            out[FRAME_MOVED] = max(out[FRAME_MOVED],
+                                   math.sqrt(moving[neighbours.FRAME_DISPLACED]))
+            out[SPEED] = max(out[SPEED], wall_speed)
+            out[FRAME_SPEED] = max(out[FRAME_SPEED], frame_speed)
+        out[FRAME_SHIFT] = math.hypot(sx, sy)
         return out
 
     def due(self, fluid, walls, t: float, dt_next: float) -> bool:
@@ -103,7 +110,7 @@ class NeighbourSchedule:
             from mpi4py import MPI
             largest = self.measures(fluid, walls, t)
             self.comm.Allreduce(MPI.IN_PLACE, largest, op=MPI.MAX)
-        if self.layout_changed or largest[0] > 0.0:
+        if self.layout_changed or largest[LAYOUT] > 0.0:
             self.moved = math.inf
             return True
         _, moved, speed, frame_moved, frame_speed, shift = largest.tolist()

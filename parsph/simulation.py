@@ -109,7 +109,7 @@ class Simulation:
         self.schedule = NeighbourSchedule(self.comm, skin, self.lines, walls_move)
         self.scheme = make_scheme(case.time.scheme, self.evaluator, fluid)
         # a scene without moving walls never calls into wall motion
-        self.walls_motion = (WallMotion(walls, self.lines.motions, method.uses_wall_acceleration)
+        self.walls_motion = (WallMotion(walls, self.lines.motions, "acc" in walls.FIELDS)
                              if walls_move else None)
         self.probes = Probes(case.probes, par, self.comm,
                              dict(zip(case.motions, self.lines.motions)))

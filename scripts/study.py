@@ -69,7 +69,8 @@ BUILTIN_VARIANTS = {
     "delta": ["physics.density_diffusion=0.1"],
     "wendland": ["particles.kernel=wendland_c2", "particles.h_factor=2.0"],
     "dummy": ["boundary.method=dummy"],
-    # dynamic walls need the predictor-corrector (a case may choose the other scheme)
+    # dynamic walls with the paper's scheme (the tables were made so; a case may
+    # choose the other scheme)
     "dynamic": ["boundary.method=dynamic", "time.scheme=predictor_corrector"],
     "kdk": ["time.scheme=kick_drift_kick"],
     # water's own viscosity with no-slip walls (Morris et al. 1997), dummy walls

@@ -5,7 +5,8 @@ import numpy as np
 
 from parsph.kernels import records
 from parsph.kernels.pairs import FLUID_PAIRS, pair_rates
-from parsph.kernels.smoothing import SUPPORT, normalisation_2d
+from parsph.kernels.records import PairMode, Rates
+from parsph.kernels.smoothing import SUPPORT, normalisation
 from parsph.kernels.state import WIDTH, pack_fluid
 from parsph.neighbour_lists import VerletList
 from parsph.particles import ParticleSet
@@ -24,11 +25,11 @@ def lattice_rates(pos, vel, rho, mass, kernel, h, eos, visc, flow, mode=FLUID_PA
     fluid = ParticleSet(pos, vel, rho, mass, np.arange(m), np.zeros(m, dtype=np.int8))
     near = VerletList(SUPPORT * h, 0.0, True, (0.0, 0.0), SUPPORT * h)
     near.build(fluid, fluid)
-    kern = records.Smoothing(kernel, h, 1.0 / h, normalisation_2d(h, kernel) / (h * h),
+    kern = records.Smoothing(kernel, h, 1.0 / h, normalisation(h, kernel, 2) / (h * h),
                              SUPPORT * h, 0.01 * h * h)
     state, pressure = np.empty((m, WIDTH)), np.empty(m)
     pack_fluid(0, m, fluid.pos, fluid.vel, fluid.mass, fluid.rho, eos, state, pressure)
     drho, acc, mu = np.zeros(m), np.zeros((m, 2)), np.zeros(m)
-    pair_rates(m, state, state, near.count, near.table, kern, visc, flow, mode, False,
-               drho, acc, mu)
+    pair_rates(m, state, state, near.count, near.table, kern, visc, flow,
+               PairMode(mode, False), Rates(drho, acc, mu))
     return drho, acc

@@ -68,7 +68,7 @@ def test_tait_law_against_its_formula():
 
 def test_lennard_jones_force_against_the_papers_formula():
     # f = D [(r0/r)^p1 - (r0/r)^p2] r / r^2 for r < r0, 0 beyond (seed paper 2.2.3)
-    from parsph.kernels.lennard_jones import wall_forces
+    from parsph.boundary.lennard_jones.kernels import wall_forces
     from parsph.kernels.records import LennardJones
     lj = LennardJones(2.0, 0.01, 4.0, 2.0)
     fluid = np.array([[0.0, 0.004], [0.003, 0.005], [0.0, 0.02]])

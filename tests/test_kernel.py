@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from parsph.kernels.smoothing import (CUBIC_SPLINE, SUPPORT, WENDLAND_C2, gradient_factor,
-                                      kernel_derivative, kernel_value, normalisation_2d)
+                                      kernel_derivative, kernel_value, normalisation)
 
 KERNELS = pytest.mark.parametrize("kernel", [CUBIC_SPLINE, WENDLAND_C2],
                                   ids=["cubic_spline", "wendland_c2"])
@@ -20,6 +20,23 @@ def test_integrates_to_one(h, kernel):
     w = np.array([kernel_value(x, h, kernel) for x in r])
     total = 2 * math.pi * np.sum(w * r) * (SUPPORT * h / 20000)
     assert total == pytest.approx(1.0, abs=1e-7)
+
+
+@KERNELS
+@pytest.mark.parametrize("h", [0.0065, 1.0])
+def test_integrates_to_one_in_3d(h, kernel):
+    # int W dV = 4 pi int_0^2h W(r) r^2 dr (midpoint rule, 20000 panels)
+    r = (np.arange(20000) + 0.5) * SUPPORT * h / 20000
+    w = np.array([kernel_value(x, h, kernel, 3) for x in r])
+    total = 4 * math.pi * np.sum(w * r * r) * (SUPPORT * h / 20000)
+    assert total == pytest.approx(1.0, abs=1e-7)
+
+
+def test_cubic_spline_integrates_to_one_in_1d():
+    h = 0.3
+    x = (np.arange(20000) + 0.5) * SUPPORT * h / 20000
+    w = np.array([kernel_value(v, h, CUBIC_SPLINE, 1) for v in x])
+    assert 2 * np.sum(w) * (SUPPORT * h / 20000) == pytest.approx(1.0, abs=1e-7)
 
 
 @KERNELS
@@ -51,7 +68,7 @@ def test_derivative_matches_finite_difference(kernel):
 @KERNELS
 def test_gradient_factor_is_derivative_over_r(kernel):
     h = 0.02
-    inv_h, norm = 1 / h, normalisation_2d(h, kernel) / h ** 2
+    inv_h, norm = 1 / h, normalisation(h, kernel, 2) / h ** 2
     for r in np.linspace(0.05 * h, 1.95 * h, 40):
         assert gradient_factor(r, inv_h, norm, kernel) * r == pytest.approx(
             kernel_derivative(r, h, kernel), rel=1e-12)

@@ -23,6 +23,8 @@ from typing import Callable
 
 import numpy as np
 
+from ..geometry import layer_points
+from ..kernels.state import RHO, WIDTH
 from ..neighbour_lists import VerletList
 from ..particles import ParticleSet
 
@@ -48,13 +50,9 @@ class Integrated:
 class BoundaryMethod:
     #: :class:`parsph.boundary.catalogue.MethodInfo` of the method
     info = None
-    #: the walls' motion must also set their acceleration (``walls.acc``)
-    uses_wall_acceleration = False
     #: the density and pressure written for wall particles change during the run
     #: (if not, fixed walls are written once, not in every snapshot)
     wall_fields_vary = False
-    #: the walls carry ``inner``: the id of their neighbour one layer nearer the water
-    uses_inner_neighbours = False
 
     # ------------------------------------------------------------------ set-up
     @classmethod
@@ -70,6 +68,13 @@ class BoundaryMethod:
     @classmethod
     def wall_mass(cls, par) -> float:
         return 0.0
+
+    @classmethod
+    def wall_extras(cls, pos, normal, motion, ids, par) -> dict:
+        """Fields of its own the method's wall particles carry (by name, one row
+        per particle), beside those of :data:`parsph.fields.WALL` every wall set
+        has; ``acc``, when given, is set by the walls' motion."""
+        return {}
 
     @classmethod
     def initial_wall_density(cls, pos: np.ndarray, par, surface) -> np.ndarray:
@@ -131,13 +136,12 @@ class LayeredWalls(BoundaryMethod):
 
     @classmethod
     def wall_points(cls, lines, par) -> list:
-        from ..scene import layer_points
-        return [layer_points(lines, k, par.wall_spacing, par.wall_layers)
+        return [layer_points(lines, k, par.wall_spacing, par.wall["wall_layers"])
                 for k in range(len(lines))]
 
     @classmethod
     def wall_rows(cls, par) -> int:
-        return par.wall_layers
+        return par.wall["wall_layers"]
 
     @classmethod
     def wall_mass(cls, par) -> float:
@@ -163,7 +167,7 @@ class LayeredWalls(BoundaryMethod):
         # wall cells as large as the fluid's
         self.fluid_to_walls = VerletList(par.support, skin, False, origin, par.support + skin)
         self.walls_to_fluid = VerletList(par.support, skin, False, origin, par.support + skin)
-        self.wall_state = np.empty((0, 8))
+        self.wall_state = np.empty((0, WIDTH))
 
     def rebuild_lists(self, fluid: ParticleSet) -> None:
         self.fluid_to_walls.build(fluid, self.walls)
@@ -173,8 +177,6 @@ class LayeredWalls(BoundaryMethod):
 
     def resize(self, n_walls: int) -> None:
         """Size the per-wall buffers for ``n_walls`` entries (after a rebuild)."""
-        from ..kernels.state import WIDTH
-        from ..kernels.state import RHO
         if self.wall_state.shape[0] != n_walls:
             # walls at rest density until the first evaluation fills them
             self.wall_state = np.zeros((n_walls, WIDTH))

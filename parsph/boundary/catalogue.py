@@ -1,34 +1,29 @@
-"""The boundary methods parsph offers: name, module, one line of description,
-and the default wall-particle spacing in units of dx.
+"""The registry of boundary methods: one name per method, each a folder
+``parsph/boundary/<name>/`` holding ``info.py`` (its :class:`MethodInfo`:
+description, keys, parameters, rules; no numba) and ``method.py`` (its class,
+wall placement and kernels' calls, :data:`METHOD`).
 
-Kept apart from the methods themselves (which import the kernels) so that the
-case schema (:mod:`parsph.config`) can list the choices without importing numba.
+Kept apart from the methods' classes (which import the kernels) so that the
+case schema (:mod:`parsph.config`) can list the choices and keys without
+importing numba.
 """
 
-from dataclasses import dataclass
+from __future__ import annotations
+
+from importlib import import_module
+
+from .info import Key, MethodInfo
+
+__all__ = ["DEFAULT", "METHODS", "Key", "MethodInfo", "describe", "method_keys",
+           "parameter_values", "key_errors"]
 
 
-@dataclass(frozen=True)
-class MethodInfo:
-    name: str
-    module: str
-    doc: str
-    spacing_in_dx: float
-    #: the wall particles take part in the SPH sums (they can carry a no-slip drag)
-    in_sums: bool = True
+def _load(*names) -> dict:
+    return {name: import_module(f"{__package__}.{name}.info").INFO for name in names}
 
 
-METHODS = {m.name: m for m in (
-    MethodInfo("lennard_jones", "lennard_jones",
-               "one row of repulsive wall particles (the seed paper)", 0.5, in_sums=False),
-    MethodInfo("dummy", "dummy",
-               "layers of wall particles in the SPH sums, pressure extrapolated from the "
-               "fluid (Adami et al. 2012)", 1.0),
-    MethodInfo("dynamic", "dynamic",
-               "layers of wall particles whose density follows the continuity equation "
-               "(the dynamic boundary condition of Crespo et al. 2007, DualSPHysics' default)",
-               1.0),
-)}
+#: the boundary methods: adding one is a folder and its name here
+METHODS = _load("lennard_jones", "dummy", "dynamic")
 
 DEFAULT = "lennard_jones"
 
@@ -36,3 +31,31 @@ DEFAULT = "lennard_jones"
 def describe() -> str:
     """The choices as one line each, for the schema's documentation."""
     return "; ".join(f"'{m.name}': {m.doc}" for m in METHODS.values())
+
+
+def method_keys() -> tuple:
+    """Every method's keys of the ``boundary`` section, each once, in the order
+    of the registry."""
+    out = {}
+    for m in METHODS.values():
+        for key in m.keys:
+            out.setdefault(key.name, key)
+    return tuple(out.values())
+
+
+def parameter_values(boundary, spacing: float, support: float, v_char: float) -> dict:
+    """Every method's parameters from the case's ``boundary`` section (the keys
+    are there for every method, so are their parameters)."""
+    out = {}
+    for m in METHODS.values():
+        out.update(m.parameters(boundary, spacing, support, v_char))
+    return out
+
+
+def key_errors(boundary):
+    """The first refusal of any method's rules on its keys, or None."""
+    for m in METHODS.values():
+        message = m.errors(boundary)
+        if message:
+            return message
+    return None

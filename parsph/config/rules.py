@@ -9,7 +9,7 @@ import dataclasses
 import math
 import re
 
-from ..boundary.catalogue import METHODS
+from ..boundary.catalogue import METHODS, key_errors
 from .engine import _build, _show, apply_override, load_raw
 from .keys import AUTO, CaseError
 from .schema import CaseConfig
@@ -59,6 +59,9 @@ def _resolve_walls(case: CaseConfig) -> CaseConfig:
 def parse_case(data: dict) -> CaseConfig:
     """Validate a raw mapping into a :class:`CaseConfig` (types, ranges, geometry)."""
     case = _resolve_walls(_build(CaseConfig, data, ""))
+    refusal = key_errors(case.boundary)   # the methods' rules on their own keys
+    if refusal:
+        raise CaseError(refusal)
     check_geometry(case)
     _check_method(case)
     return case
@@ -101,9 +104,6 @@ def wall_spacing(case: CaseConfig) -> float:
 def check_geometry(case: CaseConfig) -> None:
     """Refuse scenes that cannot be built: dx larger than the water, water outside
     or across the walls, walls shorter than their particle spacing."""
-    if case.boundary.p1 <= case.boundary.p2:
-        raise CaseError(f"boundary.p1 = {case.boundary.p1:g}: must be > boundary.p2 = "
-                        f"{case.boundary.p2:g} (repulsion must win at short range)")
     dx = case.particles.dx
     spacing = wall_spacing(case)
     if spacing > dx:

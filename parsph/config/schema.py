@@ -14,6 +14,7 @@ from dataclasses import dataclass
 from ..boundary.catalogue import DEFAULT as DEFAULT_METHOD
 from ..boundary.catalogue import METHODS
 from ..boundary.catalogue import describe as describe_methods
+from ..boundary.catalogue import method_keys
 from .engine import describe_keys
 from .keys import AUTO, flag, interval, items, named, number, point, section, text
 
@@ -71,28 +72,31 @@ class PhysicsConfig:
         "part removed as Fourtakas et al. 2019); 0 = off, 0.1 is usual", ge=0.0, le=1.0)
 
 
-@dataclass(frozen=True)
-class BoundaryConfig:
-    method: str = text(DEFAULT_METHOD, describe_methods(), choices=tuple(METHODS))
-    spacing: typing.Union[float, str] = number(
-        AUTO, "wall-particle spacing, m; 'auto' = " + ", ".join(
-            f"{m.spacing_in_dx:g} dx ({m.name})" for m in METHODS.values()),
-        gt=0.0, auto=True)
-    layers: typing.Union[float, str] = number(
-        AUTO, "layers of wall particles behind each wall (methods with layers); 'auto' = "
-        "enough to fill 2h",
-        ge=1, le=10, auto=True, integer=True)
-    r0: typing.Union[float, str] = number(
-        AUTO, "Lennard-Jones cut-off, m; 'auto' = the wall-particle spacing", gt=0.0, auto=True)
-    strength: typing.Union[float, str] = number(
-        AUTO, "Lennard-Jones D, m^2/s^2; 'auto' = 2 g depth (the paper's D ~ v^2)",
-        gt=0.0, auto=True)
-    p1: float = number(4.0, "Lennard-Jones repulsive exponent", gt=0.0)
-    slip: str = text("free", "the laminar viscous term at the walls: 'free' (free slip, no "
-                     "wall drag) or 'no_slip' (the wall particles' velocity, the wall's, enters "
-                     "the term; dummy and dynamic walls, with physics.viscosity > 0)",
-                     choices=("free", "no_slip"))
-    p2: float = number(2.0, "Lennard-Jones attractive exponent (p2 < p1)", gt=0.0)
+def _boundary_section():
+    """The ``boundary`` section: the keys every method has (which method, the
+    wall-particle spacing, the walls' slip), then each method's own keys
+    (:func:`parsph.boundary.catalogue.method_keys`, declared in the method's
+    folder)."""
+    helpers = {"number": number, "text": text}
+    common = [
+        ("method", str, text(DEFAULT_METHOD, describe_methods(), choices=tuple(METHODS))),
+        ("spacing", typing.Union[float, str], number(
+            AUTO, "wall-particle spacing, m; 'auto' = " + ", ".join(
+                f"{m.spacing_in_dx:g} dx ({m.name})" for m in METHODS.values()),
+            gt=0.0, auto=True)),
+        ("slip", str, text(
+            "free", "the laminar viscous term at the walls: 'free' (free slip, no wall drag) "
+            "or 'no_slip' (the wall particles' velocity, the wall's, enters the term; dummy "
+            "and dynamic walls, with physics.viscosity > 0)", choices=("free", "no_slip"))),
+    ]
+    for key in method_keys():
+        common.append((key.name, object, helpers[key.kind](key.default, key.doc, **key.rules)))
+    cls = dataclasses.make_dataclass("BoundaryConfig", common, frozen=True)
+    cls.__module__ = __name__
+    return cls
+
+
+BoundaryConfig = _boundary_section()
 
 
 @dataclass(frozen=True)

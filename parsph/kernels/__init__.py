@@ -25,4 +25,14 @@ jit_parallel = numba.njit(cache=True, error_model="numpy", fastmath=False, paral
 jit_simd = numba.njit(cache=True, error_model="numpy", fastmath={"reassoc", "contract"},
                       parallel=True)
 
+#: Small formulas that pair loops call in their innermost loop: inlined by numba
+#: itself (``inline="always"``, before compilation), so that the formula is
+#: compiled as part of its caller, under the caller's floating-point licence.
+#: A pair loop (``jit_simd``) then gives the bits it gave with the formula
+#: written out in its body. A formula compiled apart (``jit``) keeps its strict
+#: flags when LLVM inlines it later: the Wendland C2 gradient -5 grad_norm (t/2)^3,
+#: which the loop's licence lets LLVM reassociate, then changed the rates' last
+#: bits. Called from Python or from a strict kernel, such a function is strict.
+jit_inline = numba.njit(cache=True, error_model="numpy", fastmath=False, inline="always")
+
 prange = numba.prange

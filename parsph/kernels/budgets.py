@@ -1,27 +1,47 @@
-"""Sums over owned particles for the mass, momentum and energy budgets."""
+"""Sums over owned particles for the mass, momentum and energy budgets.
+
+:func:`fluid_budget` returns one vector (so that the ranks' shares are summed
+in one reduction); its entries are named here, and :func:`fluid_totals` turns
+the summed vector into named quantities: no caller reads it by position.
+"""
 
 import numpy as np
 
 from . import jit
 from .eos import elastic_energy
 
+#: the entries of :func:`fluid_budget`'s vector: mass (kg), momentum x and y
+#: (kg m/s), kinetic, gravitational potential and elastic energy (J)
+FLUID_MASS, MOMENTUM_X, MOMENTUM_Y, KINETIC, POTENTIAL, ELASTIC = range(6)
+WIDTH = 6
+
 
 @jit
 def fluid_budget(n_owned, pos, vel, rho, mass, rho0, c0, gamma, gx, gy):
-    """Return [mass, momentum x, momentum y, kinetic, potential (gravity), elastic]
-    summed over ``[0, n_owned)``; the gravitational potential is -m g . r."""
-    out = np.zeros(6)
+    """Return the vector (FLUID_MASS, MOMENTUM_X, MOMENTUM_Y, KINETIC, POTENTIAL,
+    ELASTIC) summed over ``[0, n_owned)``; the gravitational potential is
+    -m g . r."""
+    out = np.zeros(WIDTH)
     for i in range(n_owned):
         m = mass[i]
         ux = vel[i, 0]
         uy = vel[i, 1]
-        out[0] += m
-        out[1] += m * ux
-        out[2] += m * uy
-        out[3] += 0.5 * m * (ux * ux + uy * uy)
-        out[4] -= m * (gx * pos[i, 0] + gy * pos[i, 1])
-        out[5] += m * elastic_energy(rho[i], rho0, c0, gamma)
+        out[FLUID_MASS] += m
+        out[MOMENTUM_X] += m * ux
+        out[MOMENTUM_Y] += m * uy
+        out[KINETIC] += 0.5 * m * (ux * ux + uy * uy)
+        out[POTENTIAL] -= m * (gx * pos[i, 0] + gy * pos[i, 1])
+        out[ELASTIC] += m * elastic_energy(rho[i], rho0, c0, gamma)
     return out
+
+
+def fluid_totals(summed) -> dict:
+    """The named quantities of a (summed) :func:`fluid_budget` vector:
+    ``fluid_mass``, ``momentum`` (a view of the x and y entries),
+    ``kinetic_energy``, ``potential_energy``, ``elastic_energy``."""
+    return {"fluid_mass": summed[FLUID_MASS], "momentum": summed[MOMENTUM_X:MOMENTUM_Y + 1],
+            "kinetic_energy": summed[KINETIC], "potential_energy": summed[POTENTIAL],
+            "elastic_energy": summed[ELASTIC]}
 
 
 @jit

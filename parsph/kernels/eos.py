@@ -27,14 +27,23 @@ def power(x, e):
     return x ** e
 
 
+@jit
+def tait(ratio, eos):
+    """Tait's law, written once: P = B (ratio^gamma - 1) of the density ratio
+    ``ratio`` = rho / rho0 (``eos``: a :class:`parsph.kernels.records.Tait`).
+    Every pressure of the fluid and the dynamic walls is this function's, so the
+    rows the pair loop reads (:func:`parsph.kernels.state.pack_fluid`) and the
+    pressures written or probed (:func:`tait_pressure`) have the same bits."""
+    return eos.b * (power(ratio, eos.gamma) - 1.0)
+
+
 @jit_parallel
 def tait_pressure(n, rho, eos, pressure):
-    """P = B ((rho / rho0)^gamma - 1) of ``rho[:n]`` into ``pressure`` (the same
-    arithmetic as :func:`parsph.kernels.state.pack_fluid`, so the same bits);
-    ``eos`` is a :class:`parsph.kernels.records.Tait`."""
+    """P = B ((rho / rho0)^gamma - 1) of ``rho[:n]`` into ``pressure``
+    (:func:`tait`); ``eos`` is a :class:`parsph.kernels.records.Tait`."""
     inv_rho0 = 1.0 / eos.rho0
     for i in prange(n):
-        pressure[i] = eos.b * (power(rho[i] * inv_rho0, eos.gamma) - 1.0)
+        pressure[i] = tait(rho[i] * inv_rho0, eos)
 
 
 @jit

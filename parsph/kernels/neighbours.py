@@ -99,12 +99,18 @@ def build_lists(pos_q, n_q, ids_q, pos_s, ids_s, grid, radius, skip_same_id, cou
             count[i] = k
 
 
+#: the entries of :func:`displacement_measures`' ``out``
+DISPLACED, SPEED, FRAME_DISPLACED, FRAME_SPEED = range(4)
+MEASURES_WIDTH = 4
+
+
 @jit
 def displacement_measures(pos, pos_ref, vel, n, shift_x, shift_y, frame_vx, frame_vy, out):
-    """Raise ``out`` to the largest, over i < n, of: [0] the squared displacement
-    of ``pos[i]`` from ``pos_ref[i]``, [1] the squared speed ``vel[i]``, and [2],
-    [3] the same relative to a frame that moved by ``shift`` and moves at
-    ``frame_v`` (with both 0, [2], [3] equal [0], [1] bit for bit)."""
+    """Raise ``out`` to the largest, over i < n, of: [DISPLACED] the squared
+    displacement of ``pos[i]`` from ``pos_ref[i]``, [SPEED] the squared speed
+    ``vel[i]``, and [FRAME_DISPLACED], [FRAME_SPEED] the same relative to a frame
+    that moved by ``shift`` and moves at ``frame_v`` (with both 0, equal to the
+    first two bit for bit)."""
     d0 = out[0]
     v0 = out[1]
     d1 = out[2]

@@ -43,7 +43,7 @@ import math
 import numpy as np
 
 from . import jit_simd, prange
-from .smoothing import WENDLAND_C2
+from .smoothing import gradient_factor
 from .state import MASS, P_RHO2, RHO, SOUND, VX, VY, X, Y
 
 FLUID_PAIRS = 0
@@ -57,16 +57,17 @@ _DX, _DY, _DVX, _DVY, _MJ, _RHOJ, _PJ, _CJ = range(8)
 
 
 @jit_simd
-def pair_rates(n_owned, own, other, count, table, kern, visc, flow, mode, no_tension,
-               drho_dt, acc, mu_max):
+def pair_rates(n_owned, own, other, count, table, kern, visc, flow, how, out):
     """Continuity and momentum rates of ``own[0, n_owned)`` from the listed rows
-    of ``other`` (``count, table``: :mod:`parsph.kernels.neighbours`); also, per
-    particle, ``mu_max[i] = max_j |h v_ij . r_ij / (r_ij^2 + 0.01 h^2)|`` over j
-    within 2h, for the viscous time-step limit (Monaghan & Kos 1999).
+    of ``other`` (``count, table``: :mod:`parsph.kernels.neighbours`) into ``out``
+    (a :class:`parsph.kernels.records.Rates`: ``drho_dt``, ``acc``); also, per
+    particle, ``out.mu_max[i] = max_j |h v_ij . r_ij / (r_ij^2 + 0.01 h^2)|`` over
+    j within 2h, for the viscous time-step limit (Monaghan & Kos 1999).
 
-    ``kern``, ``visc``, ``flow``: :mod:`parsph.kernels.records`. With ``mode``
-    FLUID_PAIRS the rates are set (gravity and diffusion included), with
-    WALL_PAIRS they are added to.
+    ``kern``, ``visc``, ``flow``: :mod:`parsph.kernels.records`; ``how`` a
+    :class:`parsph.kernels.records.PairMode`: with ``how.mode`` FLUID_PAIRS the
+    rates are set (gravity and diffusion included), with WALL_PAIRS they are
+    added to; ``how.no_tension`` (see the module's text).
 
     Two passes per particle, so that the arithmetic vectorises: the listed
     neighbours are copied, in list order, into contiguous scratch columns (one
@@ -78,12 +79,16 @@ def pair_rates(n_owned, own, other, count, table, kern, visc, flow, mode, no_ten
     faster than keeping only those within 2h, though the loop then takes a
     third more terms (sloshing tank at dx = 2.5 mm, one core).
     """
+    drho_dt = out.drho_dt
+    acc = out.acc
+    mu_max = out.mu_max
+    no_tension = how.no_tension
     h = kern.h
     eta2 = kern.eta2
     inv_h = kern.inv_h
     grad_norm = kern.grad_norm
-    wendland = kern.kind == WENDLAND_C2
-    adding = mode == WALL_PAIRS
+    kind = kern.kind
+    adding = how.mode == WALL_PAIRS
     diffusion = 0.0 if adding else flow.diffusion
     hydro = flow.hydro
     gx = flow.gx
@@ -133,16 +138,11 @@ def pair_rates(n_owned, own, other, count, table, kern, visc, flow, mode, no_ten
                 dx = s[_DX, a]
                 dy = s[_DY, a]
                 r2 = dx * dx + dy * dy
-                q = math.sqrt(r2) * inv_h
+                r = math.sqrt(r2)
                 # grad_i W_ij = f r_ij (f = 0 from q = 2 on: the skin adds nothing)
-                t = max(2.0 - q, 0.0)
-                if wendland:
-                    t2 = 0.5 * t
-                    f = -5.0 * grad_norm * t2 * t2 * t2
-                else:
-                    u = max(1.0 - q, 0.0)
-                    # (dW/dq) / q of the cubic spline, both pieces at once
-                    f = grad_norm * (2.0 * u * u - 0.5 * t * t) / max(q, 1e-12)
+                f = gradient_factor(r, inv_h, grad_norm, kind)
+                # within the support (2h), for the mu filter below
+                t = max(2.0 - r * inv_h, 0.0)
                 vdotr = s[_DVX, a] * dx + s[_DVY, a] * dy
                 mj = s[_MJ, a]
                 rhoj = s[_RHOJ, a]

@@ -4,6 +4,15 @@ artificial viscosity and the flow's body force and density diffusion.
 
 Built once per run by :func:`parsph.scene.kernel_records` from the resolved
 parameters, so a kernel takes two or three records instead of a dozen scalars.
+
+Other records group arrays that go together into a kernel or out of it (a
+cell list, the rates a pair loop writes, the two sides of the dummy walls'
+pressure), so that no kernel takes more than ten arguments. The caller builds
+them around the arrays it owns at each call, so they never hold arrays that
+were since replaced. Inside a kernel they are plain arrays (the pair loop
+vectorises as it did with separate arguments, with the same bits); the cost is
+at the call, where numba types a named-tuple argument in about a microsecond,
+an array in a fraction of that.
 """
 
 from collections import namedtuple
@@ -37,3 +46,26 @@ LennardJones = namedtuple("LennardJones", "strength r0 p1 p2")
 #: below a wall particle a fluid neighbour may be for the wall to count as wet
 #: (three quarters of a wall spacing).
 DummyWall = namedtuple("DummyWall", "volume wet_tolerance")
+
+#: What :func:`parsph.kernels.pairs.pair_rates` writes, one entry per particle of
+#: the set it sums for: ``drho_dt`` (n,), ``acc`` (n, 2) and ``mu_max`` (n,), the
+#: largest |mu_ij| over its neighbours within 2h (for the viscous step limit).
+Rates = namedtuple("Rates", "drho_dt acc mu_max")
+
+#: How :func:`parsph.kernels.pairs.pair_rates` treats the neighbour set:
+#: ``mode`` FLUID_PAIRS (the rates are set, gravity and diffusion included) or
+#: WALL_PAIRS (added to); ``no_tension`` lets only a positive P_i / rho_i^2 of the
+#: summing particle enter (a wall cannot pull water: dummy walls).
+PairMode = namedtuple("PairMode", "mode no_tension")
+
+#: The wall side of :func:`parsph.kernels.dummy.wall_state`, per wall entry
+#: (owned and halo copies): ``rows`` the packed rows (:mod:`parsph.kernels.state`;
+#: X to VY set, the rest filled by the kernel), ``acc`` (n, 2) the prescribed
+#: acceleration, ``faces_down`` True for a ceiling, ``inner`` the index of the
+#: neighbour one layer nearer the water (-1: none), ``wet`` the wet flags and
+#: ``pressure`` the wall pressure (both written by the kernel).
+DummyWallSide = namedtuple("DummyWallSide", "rows acc faces_down inner wet pressure")
+
+#: The fluid that dummy walls take their pressure from: ``rows`` the fluid's
+#: packed rows (:mod:`parsph.kernels.state`) and ``pressure`` its Tait pressures.
+FluidSide = namedtuple("FluidSide", "rows pressure")

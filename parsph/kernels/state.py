@@ -18,24 +18,27 @@ vector columns.
 """
 
 from . import jit_parallel, prange
-from .eos import power
+from .eos import power, tait
 
 X, Y, VX, VY, MASS, RHO, P_RHO2, SOUND = range(8)
 WIDTH = 8
+#: the vector columns as slices, for whole-array copies (``rows[:, POSITION] = pos``)
+POSITION = slice(X, Y + 1)
+VELOCITY = slice(VX, VY + 1)
 
 
 @jit_parallel
 def pack_fluid(start, stop, pos, vel, mass, rho, eos, state, pressure):
     """Rows ``[start, stop)`` of ``state`` and ``pressure`` from the Tait law
-    P = B ((rho / rho0)^gamma - 1), c = c0 (rho / rho0)^((gamma - 1) / 2);
-    ``eos`` is a :class:`parsph.kernels.records.Tait`."""
-    b = eos.b
+    P = B ((rho / rho0)^gamma - 1) (:func:`parsph.kernels.eos.tait`),
+    c = c0 (rho / rho0)^((gamma - 1) / 2); ``eos`` is a
+    :class:`parsph.kernels.records.Tait`."""
     half = 0.5 * (eos.gamma - 1.0)
     inv_rho0 = 1.0 / eos.rho0
     for i in prange(start, stop):
         r = rho[i]
         ratio = r * inv_rho0
-        p = b * (power(ratio, eos.gamma) - 1.0)
+        p = tait(ratio, eos)
         pressure[i] = p
         state[i, X] = pos[i, 0]
         state[i, Y] = pos[i, 1]

@@ -23,19 +23,23 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..kernels import budgets, eos
-from ..kernels.pairs import WALL_PAIRS, pair_rates
-from ..kernels.state import pack_fluid
-from .base import Integrated, LayeredWalls
-from .catalogue import METHODS
+from ...geometry import hydrostatic_density
+from ...kernels import budgets, eos
+from ...kernels.pairs import WALL_PAIRS, pair_rates
+from ...kernels.records import PairMode, Rates
+from ...kernels.state import pack_fluid
+from ..base import Integrated, LayeredWalls
+from .info import INFO
+
+#: both passes add to what is there; the wall's pressure enters as it is
+ADDING = PairMode(WALL_PAIRS, False)
 
 
 class DynamicWalls(LayeredWalls):
-    info = METHODS["dynamic"]
+    info = INFO
 
     @classmethod
     def initial_wall_density(cls, pos, par, surface) -> np.ndarray:
-        from ..scene import hydrostatic_density
         if len(pos) == 0:
             return np.zeros(0)
         top = surface(pos[:, 0])
@@ -71,10 +75,10 @@ class DynamicWalls(LayeredWalls):
         self.scratch_mu[:] = 0.0
         near = self.walls_to_fluid
         pair_rates(n_walls, rows, ev.state, near.count, near.table, ev.kern, ev.visc, ev.flow,
-                   WALL_PAIRS, False, self.drho_dt, self.scratch_acc, self.scratch_mu)
+                   ADDING, Rates(self.drho_dt, self.scratch_acc, self.scratch_mu))
         near = self.fluid_to_walls
         pair_rates(fluid.n_owned, ev.state, rows, near.count, near.table, ev.kern, ev.visc,
-                   ev.flow, WALL_PAIRS, False, ev.drho_dt, ev.acc, ev.mu_max)
+                   ev.flow, ADDING, ev.rates())
 
     def energy(self, fluid) -> float:
         """Elastic energy stored in the owned wall particles' compression, J."""

@@ -2,7 +2,7 @@
 
 Layers of wall particles fill the kernel support behind each wall and take
 part in the SPH sums with a pressure extrapolated from the fluid around them
-(:mod:`parsph.kernels.dummy`, which also says why a negative wall pressure is
+(:mod:`parsph.boundary.dummy.kernels`, which also says why a negative wall pressure is
 clipped, why the fluid's own tension does not enter the wall terms, and when a
 wall particle above the water line is dry). The wall's prescribed velocity
 enters the continuity and viscosity terms, its acceleration the pressure.
@@ -12,18 +12,29 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..kernels import dummy as kernels
-from ..kernels.pairs import WALL_PAIRS, pair_rates
-from ..kernels.records import DummyWall
-from ..kernels.state import RHO
-from .base import LayeredWalls
-from .catalogue import METHODS
+from ...geometry import inner_neighbours
+from ...kernels.pairs import WALL_PAIRS, pair_rates
+from ...kernels.records import DummyWall, DummyWallSide, FluidSide, PairMode
+from ...kernels.state import POSITION, RHO, VELOCITY
+from ..base import LayeredWalls
+from . import kernels
+from .info import INFO
+
+#: the fluid's sums over its wall neighbours: added to the fluid's; only a
+#: positive P_i / rho_i^2 of the fluid particle enters (a wall cannot pull water)
+ADDING_NO_TENSION = PairMode(WALL_PAIRS, True)
 
 
 class DummyWalls(LayeredWalls):
-    info = METHODS["dummy"]
-    uses_wall_acceleration = True
-    uses_inner_neighbours = True
+    info = INFO
+
+    @classmethod
+    def wall_extras(cls, pos, normal, motion, ids, par) -> dict:
+        """The walls' prescribed acceleration (the wall pressure feels g - a_w)
+        and each wall particle's neighbour one layer nearer the water (``inner``:
+        wetness is carried along it)."""
+        return {"acc": np.zeros_like(pos),
+                "inner": inner_neighbours(pos, normal, motion, ids, par.wall_spacing)}
 
     def __init__(self, par, walls, skin, origin):
         super().__init__(par, walls, skin, origin)
@@ -49,15 +60,15 @@ class DummyWalls(LayeredWalls):
 
     def add_rates(self, fluid, ev) -> None:
         walls, rows = self.walls, self.wall_state
-        rows[:, 0:2] = walls.pos
-        rows[:, 2:4] = walls.vel
+        rows[:, POSITION] = walls.pos
+        rows[:, VELOCITY] = walls.vel
         near = self.walls_to_fluid
-        kernels.wall_state(len(walls), rows, walls.acc, self.faces_down, self.inner, ev.state,
-                           ev.pressure, near.count, near.table, ev.kern, ev.eos, ev.flow,
-                           self.constants, self.wet, self.wall_p)
+        side = DummyWallSide(rows, walls.acc, self.faces_down, self.inner, self.wet, self.wall_p)
+        kernels.wall_state(len(walls), side, FluidSide(ev.state, ev.pressure), near.count,
+                           near.table, ev.kern, ev.eos, ev.flow, self.constants)
         near = self.fluid_to_walls
         pair_rates(fluid.n_owned, ev.state, rows, near.count, near.table, ev.kern, ev.visc,
-                   ev.flow, WALL_PAIRS, True, ev.drho_dt, ev.acc, ev.mu_max)
+                   ev.flow, ADDING_NO_TENSION, ev.rates())
 
     def wall_fields(self):
         """As in the last evaluation of the rates (the half step)."""

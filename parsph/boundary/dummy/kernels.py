@@ -46,23 +46,31 @@ hydrostatic water next to a wall is then in balance.
 
 import math
 
-from . import jit, jit_parallel, prange
-from .eos import power
-from .smoothing import kernel_value
-from .state import MASS, P_RHO2, RHO, SOUND, X, Y
+from ...kernels import jit, jit_parallel, prange
+from ...kernels.eos import power
+from ...kernels.smoothing import kernel_value
+from ...kernels.state import MASS, P_RHO2, RHO, SOUND, X, Y
 
 
 @jit_parallel
-def wall_state(n_walls, walls, wall_acc, faces_down, inner, fluid, fluid_pressure, count, table,
-               kern, eos, flow, dummy, wet, wall_p):
-    """Fill the MASS, RHO, P_RHO2 and SOUND columns of the wall rows ``walls``
-    (X to VY already set) and the wall pressure ``wall_p`` from the listed fluid
-    neighbours (``count, table``: walls -> fluid; ``fluid`` their packed rows,
-    ``fluid_pressure`` their pressures); ``wall_acc`` is each wall particle's
-    prescribed acceleration, ``faces_down`` marks ceilings, ``inner`` is each wall
-    particle's neighbour one layer nearer the water (-1: none), ``wet`` a buffer
-    for the wet flags. A wall particle's sound speed is taken as c0; its mass is
-    rho_w V_w (``dummy.volume``)."""
+def wall_state(n_walls, walls, fluid, count, table, kern, eos, flow, dummy):
+    """Fill the MASS, RHO, P_RHO2 and SOUND columns of the wall rows
+    ``walls.rows`` (X to VY already set), the wet flags ``walls.wet`` and the wall
+    pressure ``walls.pressure`` from the listed fluid neighbours (``count, table``:
+    walls -> fluid; ``fluid.rows`` their packed rows, ``fluid.pressure`` their
+    pressures); ``walls`` is a :class:`parsph.kernels.records.DummyWallSide` (each
+    wall particle's prescribed acceleration ``acc``, ceilings marked by
+    ``faces_down``, ``inner`` its neighbour one layer nearer the water, -1: none),
+    ``fluid`` a :class:`parsph.kernels.records.FluidSide`. A wall particle's sound
+    speed is taken as c0; its mass is rho_w V_w (``dummy.volume``)."""
+    rows = walls.rows
+    wall_acc = walls.acc
+    faces_down = walls.faces_down
+    inner = walls.inner
+    wet = walls.wet
+    wall_p = walls.pressure
+    fluid_rows = fluid.rows
+    fluid_pressure = fluid.pressure
     radius2 = kern.support * kern.support
     h = kern.h
     kind = kern.kind
@@ -73,9 +81,9 @@ def wall_state(n_walls, walls, wall_acc, faces_down, inner, fluid, fluid_pressur
     upy = -gy / g if g > 0.0 else 0.0
     wet_tolerance = dummy.wet_tolerance
     for w in prange(n_walls):
-        xw = walls[w, X]
-        yw = walls[w, Y]
-        walls[w, SOUND] = eos.c0
+        xw = rows[w, X]
+        yw = rows[w, Y]
+        rows[w, SOUND] = eos.c0
         is_wet = g == 0.0 or faces_down[w]
         sum_w = 0.0
         sum_p = 0.0
@@ -83,15 +91,15 @@ def wall_state(n_walls, walls, wall_acc, faces_down, inner, fluid, fluid_pressur
         sum_ry = 0.0
         for a in range(count[w]):
             f = table[w, a]
-            dx = xw - fluid[f, X]
-            dy = yw - fluid[f, Y]
+            dx = xw - fluid_rows[f, X]
+            dy = yw - fluid_rows[f, Y]
             r2 = dx * dx + dy * dy
             if r2 >= radius2:
                 continue
             wgt = kernel_value(math.sqrt(r2), h, kind)
             sum_w += wgt
             sum_p += fluid_pressure[f] * wgt
-            rho_f = fluid[f, RHO]
+            rho_f = fluid_rows[f, RHO]
             sum_rx += rho_f * dx * wgt
             sum_ry += rho_f * dy * wgt
             # (r_f - r_w) . up >= -tolerance: this neighbour is not below the wall particle
@@ -103,7 +111,7 @@ def wall_state(n_walls, walls, wall_acc, faces_down, inner, fluid, fluid_pressur
             p = (sum_p + (gx - wall_acc[w, 0]) * sum_rx + (gy - wall_acc[w, 1]) * sum_ry) / sum_w
         wall_p[w] = max(p, 0.0)
     spread_wetness(n_walls, inner, wet)
-    set_wall_density(n_walls, walls, eos, dummy, wet, wall_p)
+    set_wall_density(n_walls, rows, eos, dummy, wet, wall_p)
 
 
 @jit

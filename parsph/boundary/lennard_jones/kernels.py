@@ -18,8 +18,8 @@ import math
 
 import numpy as np
 
-from . import jit, jit_parallel, prange
-from .eos import power
+from ...kernels import jit, jit_parallel, prange
+from ...kernels.eos import power
 
 
 @jit_parallel

@@ -4,7 +4,7 @@
 
     f(r) = D [ (r0 / r)^p1 - (r0 / r)^p2 ] r / r^2
 
-per unit mass (:mod:`parsph.kernels.lennard_jones`). The wall particles take no
+per unit mass (:mod:`parsph.boundary.lennard_jones.kernels`). The wall particles take no
 part in the SPH sums; the fluid next to a wall sees a truncated kernel.
 """
 
@@ -12,31 +12,32 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..kernels import lennard_jones as kernels
-from ..kernels.records import LennardJones
-from ..neighbour_lists import VerletList
-from .base import BoundaryMethod
-from .catalogue import METHODS
+from ...geometry import line_points
+from ...kernels.records import LennardJones
+from ...neighbour_lists import VerletList
+from ..base import BoundaryMethod
+from . import kernels
+from .info import INFO
 
 
 class LennardJonesWalls(BoundaryMethod):
-    info = METHODS["lennard_jones"]
+    info = INFO
 
     @classmethod
     def wall_points(cls, lines, par) -> list:
-        from ..scene import line_points
         return [line_points(lines, k, par.wall_spacing) for k in range(len(lines))]
 
     @classmethod
     def halo_widths(cls, par, skin: float):
-        return par.support + skin, par.r0 + skin
+        return par.support + skin, par.wall["r0"] + skin
 
     def __init__(self, par, walls, skin, origin):
         super().__init__(par, walls, skin, origin)
-        self.force = LennardJones(par.strength, par.r0, par.p1, par.p2)
+        w = par.wall
+        self.force = LennardJones(w["strength"], w["r0"], w["p1"], w["p2"])
         # wall cells as large as the fluid's: the short reach r0 on its own would
         # make a fine grid of mostly empty cells along long walls
-        self.fluid_to_walls = VerletList(par.r0, skin, False, origin, par.support + skin)
+        self.fluid_to_walls = VerletList(w["r0"], skin, False, origin, par.support + skin)
 
     def rebuild_lists(self, fluid) -> None:
         self.fluid_to_walls.build(fluid, self.walls)
