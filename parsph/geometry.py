@@ -1,7 +1,7 @@
 """Geometry of a scene as set up: wall lines and their normals, the water's
 surface, points along and behind walls. What the scene builder and the
-boundary methods' wall placement share (no kernels, no configuration beyond
-the case's blocks and walls).
+boundary methods' wall placement share (of the kernels only the inverse Tait
+law, for the hydrostatic start; of the case only its blocks and walls).
 """
 
 from __future__ import annotations

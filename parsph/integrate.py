@@ -26,6 +26,7 @@ import math
 import numpy as np
 
 from . import fields
+from .config import CaseError
 from .evaluate import RateEvaluator
 from .kernels import stepping
 from .particles import ParticleSet
@@ -71,6 +72,16 @@ def initial_dt_limit(par: Parameters, max_density: float, cfl: float, force_fact
     if par.gravity > 0.0:
         limit = min(limit, force_factor * math.sqrt(par.h / par.gravity))
     return min(limit, par.viscous_dt_limit)
+
+
+def check_fixed_dt(dt, limit: float, par: Parameters, cfl: float, force_factor: float) -> None:
+    """Refuse a fixed ``time.dt`` (None: automatic) above the initial stable limit."""
+    if dt is not None and dt > limit:
+        raise CaseError(
+            f"time.dt = {dt:g}: above the stable limit {limit:.3g} s "
+            f"(min of {cfl:g} h / c0 and {force_factor:g} sqrt(h / g), "
+            f"h = {par.h:g} m, c0 = {par.c0:.4g} m/s); "
+            f"use time.dt <= {limit:.3g} or --set time.dt=auto")
 
 
 def make_scheme(scheme: str, evaluator: RateEvaluator, fluid: ParticleSet):
@@ -153,6 +164,7 @@ class PredictorCorrector:
         self.step_start = None
         self.start_state = StartState()
         self.fields_start = StartState()
+        self.fields_start_values = ()
 
     def rates_at_start(self, fluid: ParticleSet) -> bool:
         """Must the rates at t^n be evaluated now? (Always.)"""
@@ -183,7 +195,7 @@ class PredictorCorrector:
         pos_start, vel_start, rho_start = self.step_start
         stepping.correct(n, dt, pos_start, vel_start, rho_start, ev.acc, ev.drho_dt,
                          fluid.pos, fluid.vel, fluid.rho)
-        for field, start in zip(self.fields, self.fields_start_values if self.fields else ()):
+        for field, start in zip(self.fields, self.fields_start_values):
             values = _value(field)
             stepping.advance_density(len(values), dt, start, field.rates(), field.floor, values)
 
@@ -193,7 +205,7 @@ class PredictorCorrector:
         or removed since. The loop then evaluates the rates of that state (halos
         and wall values)."""
         restore_owned(fluid, *self.step_start)
-        for field, start in zip(self.fields, self.fields_start_values if self.fields else ()):
+        for field, start in zip(self.fields, self.fields_start_values):
             _value(field)[:] = start
 
 
@@ -221,7 +233,14 @@ class KickDriftKick:
         self.step_start = None
         self.start_state = StartState()
         self.fields_start = StartState()
+        self.fields_start_values = ()
         for field in self.fields:
+            if field.name != "rho":
+                # the snapshots keep a carried rate in the density-rate column of
+                # step_rates only: a restart could not continue another scalar
+                raise NotImplementedError(
+                    f"the kick-drift-kick step carries the rates of a wall density only, "
+                    f"not of {field.name!r}")
             if field.carried not in field.particles.FIELDS:
                 field.particles.add_field(field.carried, np.zeros(len(field.particles)))
         #: the carried rates hold those of the current state (set on a restart)
@@ -281,7 +300,7 @@ class KickDriftKick:
         stepping.kick(n, dt, vel_start, rho_start, rates_start, ev.acc, ev.drho_dt,
                       fluid.vel, fluid.rho)
         stepping.keep_rates(n, ev.acc, ev.drho_dt, ev.mu_max, ev.state, fluid.step_rates)
-        for field, start in zip(self.fields, self.fields_start_values if self.fields else ()):
+        for field, start in zip(self.fields, self.fields_start_values):
             values, carried, rates = _value(field), getattr(field.particles, field.carried), \
                 field.rates()
             stepping.trapezoid_density(len(values), 0.5 * dt, start, carried, rates,

@@ -15,7 +15,6 @@ from pathlib import Path
 
 import numpy as np
 
-from . import config as cfg
 from . import fields
 from .config import CaseConfig, CaseError
 from .hooks import Hook
@@ -124,7 +123,7 @@ class Snapshots(Hook):
     def open(self, run_attrs: dict) -> None:
         """A new file: the case, parameters, walls, static and fixed fields."""
         run = self.run
-        self.writer = SnapshotWriter(run.path, run.comm, cfg.to_yaml(run.case), run.case.name,
+        self.writer = SnapshotWriter(run.path, run.comm, run.case_yaml, run.case.name,
                                      run.par.as_attrs(), self.wall_attrs(), run_attrs=run_attrs)
         self.writer.write_group("static", self.static_fields(), {})
         if self.fixed_walls_once:
@@ -135,7 +134,7 @@ class Snapshots(Hook):
     def append(self, after: int, t: float) -> None:
         """Continue a file (a restart) after its snapshot ``after``, taken at t."""
         run = self.run
-        self.writer = SnapshotWriter(run.path, run.comm, cfg.to_yaml(run.case), run.case.name,
+        self.writer = SnapshotWriter(run.path, run.comm, run.case_yaml, run.case.name,
                                      {}, append_after=after)
         self.last_time = t
 

@@ -42,7 +42,12 @@ class ParticleSet:
             setattr(self, field.name, values.reshape((-1,) + field.shape(self.dim)))
         self.FIELDS = self.BASE_FIELDS + tuple(extra or ())
         for name, values in (extra or {}).items():
-            setattr(self, name, np.ascontiguousarray(values))
+            field = fields.BY_NAME.get(name)   # a registered field takes its type and shape
+            if field is None:
+                setattr(self, name, np.ascontiguousarray(values))
+            else:
+                setattr(self, name, np.ascontiguousarray(values, dtype=field.dtype).reshape(
+                    (-1,) + field.shape(self.dim)))
         self.n_owned = len(self.ids) if n_owned is None else int(n_owned)
         #: bumped whenever entries are added, removed or reordered, so that
         #: neighbour lists indexing these arrays know they are out of date

@@ -24,11 +24,11 @@ import time
 
 from . import config as cfg
 from .checks import StepChecks
-from .config import CaseConfig, CaseError
+from .config import CaseConfig
 from .evaluate import RateEvaluator
 from .guard import Guard, GuardStop, pick
 from .hooks import WallMotion
-from .integrate import initial_dt_limit, make_scheme, stable_step
+from .integrate import check_fixed_dt, initial_dt_limit, make_scheme, stable_step
 from .io import parallel_hdf5_available
 from .log import rank_zero
 from .output import Snapshots, budget, output_target
@@ -84,12 +84,7 @@ class Simulation:
         self.fixed_dt = None if case.time.dt == cfg.AUTO else float(case.time.dt)
         limit = self.initial_limit = initial_dt_limit(par, float(fluid.rho.max(initial=par.rho0)),
                                                       self.cfl, self.force_factor)
-        if self.fixed_dt is not None and self.fixed_dt > limit:
-            raise CaseError(
-                f"time.dt = {self.fixed_dt:g}: above the stable limit {limit:.3g} s "
-                f"(min of {self.cfl:g} h / c0 and {self.force_factor:g} sqrt(h / g), "
-                f"h = {par.h:g} m, c0 = {par.c0:.4g} m/s); "
-                f"use time.dt <= {limit:.3g} or --set time.dt=auto")
+        check_fixed_dt(self.fixed_dt, limit, par, self.cfl, self.force_factor)
         self.append, self.path = output_target(case, restart, output, overwrite)
         skin = case.particles.skin * par.h
         fluid_halo, wall_halo = method.halo_widths(par, skin)
@@ -124,8 +119,11 @@ class Simulation:
         self.dt = self.fixed_dt or limit
         self.fixed_ratio = 0.0
         self.summary = Summary(output=str(self.path))
+        #: [SIGTERM seen, SIGINT seen] on this rank (set by the signal handler)
         self.signals = self.checks.signals
         self.pending_signal = None
+        #: the stable step reduced with the last step's checks (None: not known)
+        self.next_dt = None
 
     # ------------------------------------------------------------------ loop
     def run(self) -> Summary:
@@ -210,8 +208,7 @@ class Simulation:
                        self.t, undo=False)
         return dt, landing
 
-    def _stable(self):
-        """This rank's stable step and the particle setting it (:func:`stable_step`)."""
+    def _stable(self):   # this rank's (stable step, particle setting it)
         return stable_step(self.par, self.evaluator, self.fluid.n_owned, self.cfl,
                            self.force_factor)
 
@@ -246,7 +243,6 @@ class Simulation:
         """Build lists and halos, open the output, write the initial snapshot (or,
         on a restart, take up the state and counters of the snapshot continued)."""
         s = self.summary
-        self.next_dt = None
         if self.restart is not None:
             resume(self, self.restart)
         else:

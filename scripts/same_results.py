@@ -9,10 +9,13 @@ every result as it was, bit for bit.
 ``run`` writes DIR/<case>-<method>-<scheme>-<diffusion>-n<ranks>.h5 (a run the
 case refuses is recorded as DIR/<name>.refused with the message). ``compare``
 compares the snapshots of each pair of files of the same name with
-:func:`scripts.compare_runs.compare` (every field as bytes, rows sorted by id)
-and the probes' tables, and also each 2-rank run against its serial twin; it
-exits 0 when everything is identical, 1 when something differs or is
-missing. Each run is coarse (dx 1-2 cm) and short (a few dozen steps, a few
+:func:`scripts.compare_runs.compare` (every particle dataset of every snapshot,
+the build positions a restart needs included, as bytes, rows sorted by id) and
+the probes' tables, and also each 2-rank run of NEW against its serial twin
+(runs OLD refused too); it exits 0 when everything is identical, 1 when
+something differs or is missing. Restarts, guard stops, signals and
+single-precision output are the test suite's (tests/test_restart.py,
+test_mpi.py). Each run is coarse (dx 1-2 cm) and short (a few dozen steps, a few
 neighbour-list rebuilds, two or three snapshots), so the whole set takes a few
 minutes on two cores.
 """
@@ -28,7 +31,7 @@ import numpy as np
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 from compare_runs import compare  # noqa: E402
 
-from parsph.io import read_probes  # noqa: E402
+from parsph.io import RESTART_FIELDS, SNAPSHOT_FIELDS, read_probes  # noqa: E402
 from parsph.launch import run as launch  # noqa: E402
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -104,7 +107,7 @@ def same_probes(a: Path, b: Path) -> bool:
 def compare_pair(a: Path, b: Path) -> str | None:
     """None when the two files hold the same snapshots and probes; else why not."""
     try:
-        rows = compare(a, b)
+        rows = compare(a, b, SNAPSHOT_FIELDS + RESTART_FIELDS)
     except ValueError as err:
         return str(err)
     for name, t, diffs in rows:
@@ -120,25 +123,32 @@ def compare_all(old: Path, new: Path) -> int:
     bad = 0
     for stem, _, _, ranks in runs():
         a, b = old / f"{stem}.h5", new / f"{stem}.h5"
-        if (old / f"{stem}.refused").exists():
-            print(f"{stem}: refused in {old}, not compared" + (
-                "" if b.exists() else f" (and no run in {new})"))
+        refused = (old / f"{stem}.refused").exists()
+        if not b.exists():
+            if not refused:
+                bad += 1
+            print(f"{stem}: " + ("refused in OLD and not run in NEW" if refused
+                                 else f"missing in {new}"))
             continue
-        if not a.exists() or not b.exists():
+        if not refused and not a.exists():
             bad += 1
-            print(f"{stem}: missing in {old if not a.exists() else new}")
+            print(f"{stem}: missing in {old}")
             continue
-        why = compare_pair(a, b)
+        # a run OLD refused is checked only against its serial twin in NEW
+        why = None if refused else compare_pair(a, b)
         if why is None and ranks > 1:
             twin = new / f"{stem[:-len(str(ranks))]}1.h5"
             if twin.exists():
                 why = compare_pair(twin, b)
                 why = None if why is None else f"2 ranks against serial: {why}"
-        if why is None:
-            print(f"{stem}: identical")
-        else:
+        if why is not None:
             bad += 1
             print(f"{stem}: DIFFERS: {why}")
+        elif refused:
+            print(f"{stem}: refused in OLD; " + ("identical to its serial twin"
+                                                  if ranks > 1 else "runs in NEW"))
+        else:
+            print(f"{stem}: identical")
     print(f"{bad} of {len(runs())} runs differ or are missing" if bad else "all identical")
     return 1 if bad else 0
 

@@ -48,7 +48,7 @@ class Integrated:
 
 
 class BoundaryMethod:
-    #: :class:`parsph.boundary.catalogue.MethodInfo` of the method
+    #: :class:`parsph.boundary.info.MethodInfo` of the method
     info = None
     #: the density and pressure written for wall particles change during the run
     #: (if not, fixed walls are written once, not in every snapshot)
@@ -72,8 +72,9 @@ class BoundaryMethod:
     @classmethod
     def wall_extras(cls, pos, normal, motion, ids, par) -> dict:
         """Fields of its own the method's wall particles carry (by name, one row
-        per particle), beside those of :data:`parsph.fields.WALL` every wall set
-        has; ``acc``, when given, is set by the walls' motion."""
+        per particle; those :data:`parsph.fields.WALL` lists take its types),
+        beside the normal, motion and origin every wall set has; ``acc``, when
+        given, is set by the walls' motion."""
         return {}
 
     @classmethod

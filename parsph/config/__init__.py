@@ -6,13 +6,15 @@ names the dotted key (``physics.alpha``, ``walls[1].end``), the value given
 and what is allowed. Errors are :class:`CaseError` (a ``ValueError``) and are
 raised before any output is touched.
 
-    fields   the field helpers the schema is written with; CaseError, AUTO
-    schema   the dataclasses, TimeConfig ... CaseConfig
+    keys     the key helpers the schema is written with; CaseError, AUTO
+    schema   the dataclasses, TimeConfig ... CaseConfig (the boundary section
+             assembled from the boundary methods' keys)
     engine   YAML loading, dataclasses built from data (generic over any schema
              of the helpers), --set overrides, plain data and YAML back out
-    checks   the rules across keys, wall resolution, geometry; parse_case, load_case
+    rules    the rules across keys (the boundary methods' own included), wall
+             resolution, geometry; parse_case, load_case
 
-Every name is importable from here, as when this was one module.
+Every name is importable from here.
 """
 
 from .rules import check_geometry, load_case, parse_case, wall_spacing

@@ -18,7 +18,8 @@ Layout::
         position (N, 2)  velocity (N, 2)  density (N)  pressure (N)
         kind (N) int8    id (N) int64     build_position (N, 2)
         step_rates (N, 5)  (time.scheme kick_drift_kick: the rates carried to the
-                           next step, for a restart; zeros for walls)
+                           next step, for a restart; for walls the d rho/dt
+                           that dynamic walls carry, zeros else)
                            (mass is in /static; readers put it back by id)
     /probes                time (K,) and one dataset (K,) per probe (attrs: kind,
                            at or x, unit), rewritten with every snapshot

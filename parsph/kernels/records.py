@@ -2,8 +2,8 @@
 numba passes by value): the smoothing kernel, the equation of state, the
 artificial viscosity and the flow's body force and density diffusion.
 
-Built once per run by :func:`parsph.scene.kernel_records` from the resolved
-parameters, so a kernel takes two or three records instead of a dozen scalars.
+Built once per run from the resolved parameters (``Parameters.smoothing``,
+``tait``, ``viscosity``, ``flow`` in :mod:`parsph.scene`), so a kernel takes two or three records instead of a dozen scalars.
 
 Other records group arrays that go together into a kernel or out of it (a
 cell list, the rates a pair loop writes, the two sides of the dummy walls'
@@ -58,7 +58,7 @@ Rates = namedtuple("Rates", "drho_dt acc mu_max")
 #: summing particle enter (a wall cannot pull water: dummy walls).
 PairMode = namedtuple("PairMode", "mode no_tension")
 
-#: The wall side of :func:`parsph.kernels.dummy.wall_state`, per wall entry
+#: The wall side of :func:`parsph.boundary.dummy.kernels.wall_state`, per wall entry
 #: (owned and halo copies): ``rows`` the packed rows (:mod:`parsph.kernels.state`;
 #: X to VY set, the rest filled by the kernel), ``acc`` (n, 2) the prescribed
 #: acceleration, ``faces_down`` True for a ceiling, ``inner`` the index of the

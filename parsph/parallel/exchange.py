@@ -95,7 +95,9 @@ class Exchange:
         """Rebalance if needed, migrate, put the owned fluid in the order
         ``order(pos, ids, n_owned)`` gives (a permutation, e.g. the spatial
         order), and rebuild the halos. Fixed
-        walls keep their halo until the slabs move.
+        walls keep their halo until the slabs move. ``moved``: the largest
+        displacement of any particle since the last rebuild (inf: unknown), as
+        :class:`parsph.schedule.NeighbourSchedule` measured it.
 
         The load of a rank is its owned fluid count times its cost per
         particle, measured from ``work``: the running (seconds, particle-
