@@ -42,7 +42,8 @@ class RateEvaluator:
         self.pressure = np.empty(0)
         self.state = np.empty((0, WIDTH))
         self.drho_dt = np.empty(0)
-        self.acc = np.empty((0, 2))
+        self.acc = np.empty((0, par.dim))
+        self._rates = None
         self.mu_max = np.empty(0)
         #: running totals: wall seconds in :meth:`evaluate`, particle-evaluations
         #: (owned particles summed over the calls) and calls (for the slab balance)
@@ -73,7 +74,7 @@ class RateEvaluator:
             self.state = np.empty((n_all, WIDTH))
         if len(self.drho_dt) != n_owned:
             self.drho_dt = np.empty(n_owned)
-            self.acc = np.empty((n_owned, 2))
+            self.acc = np.empty((n_owned, self.par.dim))
             self.mu_max = np.empty(n_owned)
 
     def evaluate(self, fluid: ParticleSet, refresh=None) -> None:
@@ -104,8 +105,13 @@ class RateEvaluator:
         self.evaluations += 1
 
     def rates(self) -> Rates:
-        """The owned fluid's rate arrays, as the pair loop takes them."""
-        return Rates(self.drho_dt, self.acc, self.mu_max)
+        """The owned fluid's rate arrays, as the pair loop takes them (the record
+        kept while the arrays are the same: it is asked for at every evaluation)."""
+        r = self._rates
+        if (r is None or r.drho_dt is not self.drho_dt or r.acc is not self.acc
+                or r.mu_max is not self.mu_max):
+            r = self._rates = Rates(self.drho_dt, self.acc, self.mu_max)
+        return r
 
     def fluid_pressure(self, fluid: ParticleSet) -> np.ndarray:
         """Tait pressure of the owned fluid now (the same bits as in the rows)."""

@@ -103,6 +103,10 @@ def integrated(fields=BASE) -> tuple:
     return tuple(f.name for f in fields if f.integrated)
 
 
+#: the names of the fields of every particle set that the time scheme advances
+INTEGRATED = integrated()
+
+
 #: the particle datasets of a snapshot (the static masses included) that
 #: readers return
 SNAPSHOT_DATASETS = tuple(f.dataset for f in BASE) + (PRESSURE,)

@@ -134,7 +134,7 @@ def owned_state(fluid: ParticleSet) -> tuple:
     """The owned entries of the fields the scheme advances (the registry's
     ``integrated`` fields, :mod:`parsph.fields`: position, velocity, density)."""
     n = fluid.n_owned
-    return tuple(getattr(fluid, name)[:n] for name in fields.integrated())
+    return tuple([getattr(fluid, name)[:n] for name in fields.INTEGRATED])
 
 
 def restore_owned(fluid: ParticleSet, *start) -> None:

@@ -34,6 +34,9 @@ from .motion import common_motion, fastest_wall
 #: the frame, the frame's displacement since the last build
 MEASURES = ("layout_changed", "moved", "speed", "frame_moved", "frame_speed", "frame_shift")
 LAYOUT, MOVED, SPEED, FRAME_MOVED, FRAME_SPEED, FRAME_SHIFT = range(len(MEASURES))
+# the kernel's measures fill MOVED .. FRAME_SPEED in one slice
+assert (neighbours.DISPLACED, neighbours.SPEED, neighbours.FRAME_DISPLACED,
+        neighbours.FRAME_SPEED) == (0, 1, 2, 3) and FRAME_SPEED - MOVED == 3
 
 
 class NeighbourSchedule:
@@ -84,10 +87,9 @@ class NeighbourSchedule:
         largest = np.zeros(neighbours.MEASURES_WIDTH)
         neighbours.displacement_measures(fluid.pos, self.pos_at_build, fluid.vel,
                                          fluid.n_owned, sx, sy, ux, uy, largest)
-        fluid_moved, fluid_speed, fluid_frame_moved, fluid_frame_speed = np.sqrt(largest)
         out = np.zeros(len(MEASURES))
-        out[MOVED], out[SPEED] = fluid_moved, fluid_speed
-        out[FRAME_MOVED], out[FRAME_SPEED] = fluid_frame_moved, fluid_frame_speed
+        # the kernel's entries in the order of these (MOVED .. FRAME_SPEED)
+        out[MOVED:FRAME_SPEED + 1] = np.sqrt(largest)
         if self.walls_move and len(walls):
             moving = np.zeros(neighbours.MEASURES_WIDTH)
             neighbours.displacement_measures(walls.pos, self.walls_at_build, walls.vel,

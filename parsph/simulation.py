@@ -27,7 +27,7 @@ from .checks import StepChecks
 from .config import CaseConfig
 from .evaluate import RateEvaluator
 from .guard import Guard, GuardStop, pick
-from .hooks import WallMotion
+from .hooks import Hook, WallMotion
 from .integrate import check_fixed_dt, initial_dt_limit, make_scheme, stable_step
 from .io import parallel_hdf5_available
 from .log import rank_zero
@@ -112,15 +112,15 @@ class Simulation:
         self.output = Snapshots(self, fixed_walls_once=not method.wall_fields_vary)
         self.progress = Progress(self.t_end, self.rank == 0 and want_progress(
             case.output.progress, progress_stream), stream=progress_stream)
-        #: the hooks, in the order they act at each moment (:mod:`parsph.hooks`)
-        self.hooks = [h for h in (self.walls_motion, self.probes, self.output, self.progress)
-                      if h is not None]
-        self.t, self.step = 0.0, 0
-        self.dt = self.fixed_dt or limit
+        #: the active hooks, in the order they act at each moment (:mod:`parsph.hooks`)
+        self.hooks = [h for h, on in ((self.walls_motion, walls_move),
+                                      (self.probes, self.probes.active), (self.output, True),
+                                      (self.progress, self.progress.enabled)) if on]
+        self.timed_hooks = [h for h in self.hooks if type(h).at_time is not Hook.at_time]
+        self.t, self.step, self.dt = 0.0, 0, self.fixed_dt or limit
         self.fixed_ratio = 0.0
         self.summary = Summary(output=str(self.path))
-        #: [SIGTERM seen, SIGINT seen] on this rank (set by the signal handler)
-        self.signals = self.checks.signals
+        self.signals = self.checks.signals   # [SIGTERM, SIGINT] seen (the handler sets them)
         self.pending_signal = None
         #: the stable step reduced with the last step's checks (None: not known)
         self.next_dt = None
@@ -173,7 +173,7 @@ class Simulation:
             self._checkpoint(self.pending_signal)
 
     def _at_time(self, t: float) -> None:
-        for hook in self.hooks:
+        for hook in self.timed_hooks:   # those that act at this moment
             hook.at_time(t)
 
     def _rates(self, t: float, halo_fresh: bool = False) -> None:
