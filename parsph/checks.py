@@ -39,11 +39,13 @@ class StepReport:
 
 class StepChecks:
     """The guard and the outflow of one rank's fluid after a step; the domain is
-    ``box`` ((x0, x1), (y0, y1))."""
+    ``box`` (a (low, high) range per axis)."""
 
     def __init__(self, guard, box):
         self.guard = guard
         self.box = box
+        self.box_lo = np.array([lo for lo, _ in box], dtype=float)
+        self.box_hi = np.array([hi for _, hi in box], dtype=float)
         #: which owned particles stay after a step (outflow), reused step to step
         self.keep = np.empty(0, dtype=np.bool_)
         #: set by a signal handler: [SIGTERM seen, SIGINT seen] on this rank
@@ -61,12 +63,12 @@ class StepChecks:
         f = fluid
         n = f.n_owned
         self.finding = self.guard.inspect(f, t, pos_start, t_start)
-        (x0, x1), (y0, y1) = self.box
         if len(self.keep) < n:
             self.keep = np.empty(n, dtype=np.bool_)
         keep, out_local, out_mass = self.keep[:n], 0, 0.0
         if self.finding is None:
-            out_local = budgets.mark_leaving(n, f.pos, f.vel, f.rho, x0, x1, y0, y1, keep)
+            out_local = budgets.mark_leaving(n, f.pos, f.vel, f.rho, self.box_lo, self.box_hi,
+                                             keep)
             if out_local:
                 out_mass = float(f.mass[:n][~keep].sum())
         self.out_local = out_local

@@ -15,7 +15,7 @@ import numpy as np
 from .kernels import eos
 from .kernels.pairs import FLUID_PAIRS, pair_rates
 from .kernels.records import PairMode, Rates
-from .kernels.state import WIDTH, pack_fluid
+from .kernels.state import pack_fluid, width
 from .neighbour_lists import VerletList
 from .particles import ParticleSet
 
@@ -40,7 +40,7 @@ class RateEvaluator:
         self.boundary = boundary
         self.fluid_list = VerletList(par.support, skin, True, origin, par.support)
         self.pressure = np.empty(0)
-        self.state = np.empty((0, WIDTH))
+        self.state = np.empty((0, width(par.dim)))
         self.drho_dt = np.empty(0)
         self.acc = np.empty((0, par.dim))
         self._rates = None
@@ -71,7 +71,7 @@ class RateEvaluator:
     def _buffers(self, n_all: int, n_owned: int) -> None:
         if len(self.pressure) != n_all:
             self.pressure = np.empty(n_all)
-            self.state = np.empty((n_all, WIDTH))
+            self.state = np.empty((n_all, width(self.par.dim)))
         if len(self.drho_dt) != n_owned:
             self.drho_dt = np.empty(n_owned)
             self.acc = np.empty((n_owned, self.par.dim))

@@ -2,9 +2,16 @@
 surface, points along and behind walls. What the scene builder and the
 boundary methods' wall placement share (of the kernels only the inverse Tait
 law, for the hydrostatic start; of the case only its blocks and walls).
+
+A wall is a flat patch in D dimensions: a corner and D - 1 edge vectors (in
+2D a segment from ``start`` to ``end``, in 3D a rectangle; a 3D box is its six
+faces, or those not left open), with the unit normal that points into the
+water. The vertical is the last axis (y in 2D, z in 3D).
 """
 
 from __future__ import annotations
+
+import itertools
 
 from dataclasses import dataclass
 from functools import cached_property
@@ -22,18 +29,30 @@ if TYPE_CHECKING:
 
 @dataclass(frozen=True)
 class WallLines:
-    """The walls of a scene as segments, as set up: ends (W, 2), unit normals into
-    the water (W, 2), names, and the index of each wall's motion in ``motions``
-    (-1 for a fixed wall). What the guard and the post-processing know of walls."""
+    """The walls of a scene as flat patches, as set up: corners ``starts`` (W, D),
+    ``ends`` (W, D: in 2D the other end, in 3D the opposite corner), ``edges``
+    (W, D - 1, D: from the corner along each side; in 2D end - start), unit
+    normals into the water (W, D), names, and the index of each wall's motion
+    in ``motions`` (-1 for a fixed wall). What the guard and the
+    post-processing know of walls."""
     starts: np.ndarray
     ends: np.ndarray
     normals: np.ndarray
     names: tuple
     motion: np.ndarray
     motions: tuple
+    edges: np.ndarray = None
+
+    def __post_init__(self):
+        if self.edges is None:   # a segment's one edge
+            object.__setattr__(self, "edges", (self.ends - self.starts)[:, None, :])
 
     def __len__(self) -> int:
         return len(self.names)
+
+    @property
+    def dim(self) -> int:
+        return self.starts.shape[1]
 
     @cached_property
     def any_moving(self) -> bool:
@@ -55,15 +74,26 @@ class WallLines:
         shift = self.shifts(t)
         return self.starts + shift, self.ends + shift
 
+    def edges_at(self, t: float, starts=None, ends=None) -> np.ndarray:
+        """The edges at time t (walls only translate: in 3D as set up; in 2D
+        end - start of the moved ends ``starts, ends``, as the guard has always
+        measured them)."""
+        if self.dim == 2 and starts is not None:
+            return (ends - starts)[:, None, :]
+        return self.edges
+
     def meets_other(self, point, index: int, tol: float) -> bool:
         """True when ``point`` lies within ``tol`` of a wall other than ``index``."""
         p = np.asarray(point)
         for k in range(len(self)):
             if k == index:
                 continue
-            a, b = self.starts[k], self.ends[k]
-            t = np.clip(np.dot(p - a, b - a) / np.dot(b - a, b - a), 0.0, 1.0)
-            if np.linalg.norm(a + t * (b - a) - p) <= tol:
+            a = self.starts[k]
+            foot = a.copy() if self.dim == 3 else a
+            for e in self.edges[k]:
+                t = np.clip(np.dot(p - a, e) / np.dot(e, e), 0.0, 1.0)
+                foot = foot + t * e
+            if np.linalg.norm(foot - p) <= tol:
                 return True
         return False
 
@@ -74,6 +104,8 @@ def wall_lines(case: CaseConfig) -> WallLines:
     names = list(case.motions)
     motions = tuple(make_motion(case.motions[n]) for n in names)
     w = case.walls
+    if case.dim == 3:
+        return _patches_3d(case, centre, names, motions)
     return WallLines(
         starts=np.array([x.start for x in w], dtype=float).reshape(-1, 2),
         ends=np.array([x.end for x in w], dtype=float).reshape(-1, 2),
@@ -83,20 +115,80 @@ def wall_lines(case: CaseConfig) -> WallLines:
         motions=motions)
 
 
+def _patches_3d(case, centre, motion_names, motions) -> WallLines:
+    """3D walls as rectangles: a rectangle wall as it is, a box as its faces
+    (those not left open), each face named after its box ("tank (bottom)")."""
+    corners, edge_pairs, normals, names, motion = [], [], [], [], []
+    for k, w in enumerate(case.walls):
+        lo = np.array([w.x[0], w.y[0], w.z[0]], dtype=float)
+        hi = np.array([w.x[1], w.y[1], w.z[1]], dtype=float)
+        span = hi - lo
+        label = w.name or f"walls[{k}]"
+        faces = []
+        flat = np.flatnonzero(span == 0.0)
+        if len(flat):   # a rectangle, flat along axis a
+            a = int(flat[0])
+            sign = {"positive": 1.0, "negative": -1.0}.get(
+                w.side, 1.0 if centre[a] >= lo[a] else -1.0)
+            faces.append((label, lo, a, sign))
+        else:
+            inside = w.side == "inside" or (
+                w.side == "auto" and bool(np.all((centre >= lo) & (centre <= hi))))
+            into = 1.0 if inside else -1.0
+            for a, (low_face, high_face) in enumerate((("x_min", "x_max"), ("y_min", "y_max"),
+                                                        ("bottom", "top"))):
+                if low_face not in w.open:
+                    faces.append((f"{label} ({low_face})", lo, a, into))
+                if high_face not in w.open:
+                    corner = lo.copy()
+                    corner[a] = hi[a]
+                    faces.append((f"{label} ({high_face})", corner, a, -into))
+        for name, corner, a, sign in faces:
+            others = [b for b in range(3) if b != a]
+            edges = np.zeros((2, 3))
+            for j, b in enumerate(others):
+                edges[j, b] = span[b]
+            normal = np.zeros(3)
+            normal[a] = sign
+            corners.append(corner)
+            edge_pairs.append(edges)
+            normals.append(normal)
+            names.append(name)
+            motion.append(motion_names.index(w.motion) if w.motion else -1)
+    starts = np.array(corners, dtype=float).reshape(-1, 3)
+    edges = np.array(edge_pairs, dtype=float).reshape(-1, 2, 3)
+    return WallLines(starts=starts, ends=starts + edges.sum(axis=1),
+                     normals=np.array(normals, dtype=float).reshape(-1, 3), names=tuple(names),
+                     motion=np.array(motion, dtype=np.int64), motions=motions, edges=edges)
+
+
 def water_surface(case: CaseConfig, x: np.ndarray) -> np.ndarray:
-    """Height of the water's top at x as set up (the highest block over x), -inf
-    where there is no water."""
+    """Height of the water's top as set up (the highest block over the point),
+    -inf where there is no water; ``x`` the horizontal coordinates of the
+    points: (N,) x in 2D, (N, 2) x and y in 3D."""
     x = np.asarray(x, dtype=float)
     surface = np.full(len(x), -np.inf)
     for b in case.fluid:
+        if x.ndim == 2:
+            inside = ((x[:, 0] >= b.x[0]) & (x[:, 0] <= b.x[1])
+                      & (x[:, 1] >= b.y[0]) & (x[:, 1] <= b.y[1]))
+            surface[inside] = np.maximum(surface[inside], b.z[1])
+            continue
         inside = (x >= b.x[0]) & (x <= b.x[1])
         surface[inside] = np.maximum(surface[inside], surface_height(b, x[inside]))
     return surface
 
 
+def horizontal(pos: np.ndarray) -> np.ndarray:
+    """The horizontal coordinates of points, as :func:`water_surface` takes
+    them: x in 2D, (x, y) in 3D."""
+    return pos[:, 0] if pos.shape[1] == 2 else pos[:, :2]
+
+
 def hydrostatic_density(pos: np.ndarray, surface: np.ndarray, par: Parameters) -> np.ndarray:
-    """Inverse Tait density of the pressure rho0 g (surface - y)."""
-    p = par.rho0 * par.gravity * (surface - pos[:, 1])
+    """Inverse Tait density of the pressure rho0 g (surface - height), the height
+    along the last axis."""
+    p = par.rho0 * par.gravity * (surface - pos[:, -1])
     return np.array([density_from_pressure(pi, par.rho0, par.c0, par.gamma) for pi in p])
 
 
@@ -114,7 +206,8 @@ def _inward_normal(w, fluid_centre):
 
 
 def water_centre(case: CaseConfig) -> np.ndarray:
-    return np.mean([[np.mean(b.x), np.mean(b.y)] for b in case.fluid], axis=0)
+    blocks = [(b.x, b.y) + ((b.z,) if case.dim == 3 else ()) for b in case.fluid]
+    return np.mean([[np.mean(r) for r in ranges] for ranges in blocks], axis=0)
 
 
 def surface_height(block, x: np.ndarray) -> np.ndarray:
@@ -135,28 +228,43 @@ def behind_lines(pos: np.ndarray, lines: WallLines, clearance: float,
     ``ends`` default to the walls as set up (pass ``lines.at(t)`` for moved walls)."""
     starts = lines.starts if starts is None else starts
     ends = lines.ends if ends is None else ends
+    edges = lines.edges_at(0.0, starts, ends)
     out = np.zeros(len(pos), dtype=bool)
     for k in range(len(lines)):
-        a, b = starts[k], ends[k]
-        ab = b - a
-        t = (pos - a) @ ab / (ab @ ab)
+        a = starts[k]
         d = (pos - a) @ lines.normals[k]
-        out |= (t >= 0.0) & (t <= 1.0) & (d < clearance)
+        within = d < clearance
+        for ab in edges[k]:
+            t = (pos - a) @ ab / (ab @ ab)
+            within &= (t >= 0.0) & (t <= 1.0)
+        out |= within
     return out
 
 
 def line_points(lines: WallLines, k: int, spacing: float):
-    """Particles along wall ``k``'s line, ends included, and their normals."""
-    a, b = lines.starts[k], lines.ends[k]
-    n = max(int(round(np.linalg.norm(b - a) / spacing)), 1)
-    t = np.linspace(0.0, 1.0, n + 1)[:, None]
-    return a + t * (b - a), np.tile(lines.normals[k], (n + 1, 1))
+    """Particles on wall ``k`` (along its line in 2D, a grid on its rectangle in
+    3D), edges included, and their normals."""
+    a = lines.starts[k]
+    if lines.dim == 2:
+        b = lines.ends[k]
+        n = max(int(round(np.linalg.norm(b - a) / spacing)), 1)
+        t = np.linspace(0.0, 1.0, n + 1)[:, None]
+        return a + t * (b - a), np.tile(lines.normals[k], (n + 1, 1))
+    e1, e2 = lines.edges[k]
+    n1 = max(int(round(np.linalg.norm(e1) / spacing)), 1)
+    n2 = max(int(round(np.linalg.norm(e2) / spacing)), 1)
+    s, t = np.meshgrid(np.linspace(0.0, 1.0, n1 + 1), np.linspace(0.0, 1.0, n2 + 1),
+                       indexing="xy")
+    points = a + s.ravel()[:, None] * e1 + t.ravel()[:, None] * e2
+    return points, np.tile(lines.normals[k], (len(points), 1))
 
 
 def layer_points(lines: WallLines, k: int, spacing: float, layers: int):
     """Layers of particles behind wall ``k``, on the side away from the water,
     at (j + 1/2) spacing from the wall line; continued past an end that meets
     another wall by the layers' depth, so that the corner is filled."""
+    if lines.dim == 3:
+        return _layer_points_3d(lines, k, spacing, layers)
     a, b = lines.starts[k], lines.ends[k]
     extend_start = lines.meets_other(a, k, spacing)
     extend_end = lines.meets_other(b, k, spacing)
@@ -172,16 +280,40 @@ def layer_points(lines: WallLines, k: int, spacing: float, layers: int):
     return points, np.tile(normal, (len(points), 1))
 
 
+def _layer_points_3d(lines: WallLines, k: int, spacing: float, layers: int):
+    """:func:`layer_points` for a rectangle: a grid of (j + 1/2) spacings in
+    both directions of the rectangle, continued past an edge that meets
+    another wall by the layers' depth (edges and corners of a tank filled)."""
+    a = lines.starts[k]
+    e = lines.edges[k]
+    normal = lines.normals[k]
+    along = []
+    for j in range(2):
+        other = e[1 - j]
+        low = lines.meets_other(a + 0.5 * other, k, spacing)
+        high = lines.meets_other(a + e[j] + 0.5 * other, k, spacing)
+        length = np.linalg.norm(e[j])
+        n_along = max(int(round(length / spacing)), 1)
+        step = length / n_along
+        along.append((np.arange(-layers * low, n_along + layers * high) + 0.5) * step)
+    depth = (np.arange(layers) + 0.5) * spacing
+    t1, t2, d = np.meshgrid(along[0], along[1], depth, indexing="ij")
+    u1 = e[0] / np.linalg.norm(e[0])
+    u2 = e[1] / np.linalg.norm(e[1])
+    points = (a + t1.ravel()[:, None] * u1 + t2.ravel()[:, None] * u2
+              - d.ravel()[:, None] * normal)
+    return points, np.tile(normal, (len(points), 1))
+
+
 def _cell_key(p, cell: float):
-    """The key of the square cell of side ``cell`` that holds point ``p``."""
-    return int(np.floor(p[0] / cell)), int(np.floor(p[1] / cell))
+    """The key of the square (cubic) cell of side ``cell`` that holds point ``p``."""
+    return tuple(int(np.floor(c / cell)) for c in p)
 
 
 def _near_cells(cells: dict, key):
-    """The items of ``cells`` (cell key -> items) in the 3 x 3 cells around ``key``."""
-    for dx in (-1, 0, 1):
-        for dy in (-1, 0, 1):
-            yield from cells.get((key[0] + dx, key[1] + dy), ())
+    """The items of ``cells`` (cell key -> items) in the 3^D cells around ``key``."""
+    for step in itertools.product((-1, 0, 1), repeat=len(key)):
+        yield from cells.get(tuple(k + s for k, s in zip(key, step)), ())
 
 
 def _drop_close(points, tol):
@@ -191,8 +323,7 @@ def _drop_close(points, tol):
     cells = {}
     for k, p in enumerate(points):
         key = _cell_key(p, tol)
-        near = any((p[0] - q[0]) ** 2 + (p[1] - q[1]) ** 2 < tol * tol
-                   for q in _near_cells(cells, key))
+        near = any(_distance2(p, q) < tol * tol for q in _near_cells(cells, key))
         if not near:
             kept.append(k)
             cells.setdefault(key, []).append(p)
@@ -209,10 +340,18 @@ def inner_neighbours(pos, normal, motion, ids, spacing: float) -> np.ndarray:
         cells.setdefault(_cell_key(p, spacing), []).append(k)
     inner = np.full(len(pos), -1, dtype=np.int64)
     for k in range(len(pos)):
-        tx, ty = pos[k] + spacing * normal[k]
+        target = pos[k] + spacing * normal[k]
         best = (0.4 * spacing) ** 2
-        for j in _near_cells(cells, _cell_key((tx, ty), spacing)):
-            d2 = (pos[j, 0] - tx) ** 2 + (pos[j, 1] - ty) ** 2
+        for j in _near_cells(cells, _cell_key(target, spacing)):
+            d2 = _distance2(pos[j], target)
             if d2 < best and motion[j] == motion[k] and j != k:
                 best, inner[k] = d2, ids[j]
     return inner
+
+
+def _distance2(p, q) -> float:
+    """|p - q|^2, summed axis by axis in order."""
+    total = (p[0] - q[0]) ** 2
+    for a in range(1, len(p)):
+        total += (p[a] - q[a]) ** 2
+    return total

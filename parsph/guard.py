@@ -111,10 +111,10 @@ class Guard:
             return Finding(code, self._describe(code, fluid, i, value), severity)
         if self.check_walls:
             starts, ends = self.lines.at(t)
-            starts_then, ends_then = self.lines.at(t_start)
+            starts_then, _ = self.lines.at(t_start)
             d, _, _, crossed, i, w = kernels.wall_passage(
-                n, pos_start, fluid.pos, starts_then, ends_then, starts, ends,
-                self.lines.normals, self.crossing_depth)
+                n, pos_start, fluid.pos, starts_then, starts,
+                self.lines.edges_at(t, starts, ends), self.lines.normals, self.crossing_depth)
             self.closest_approach = min(self.closest_approach, d)
             if i >= 0:
                 return Finding(WALL_CROSSING, (
@@ -181,4 +181,4 @@ def pick(findings: list) -> Finding:
 
 
 def _at(v) -> str:
-    return f"({v[0]:.6g}, {v[1]:.6g})"
+    return "(" + ", ".join(f"{c:.6g}" for c in v) + ")"

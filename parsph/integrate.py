@@ -312,10 +312,11 @@ class KickDriftKick:
         """The rates that the entries ``rows`` of ``particles`` (not the fluid:
         walls) carry to the next step, in the layout of ``fluid.step_rates``
         (zeros where they carry none): what a restart needs of them."""
-        out = np.zeros((len(rows), stepping.RATES_WIDTH))
+        dim = particles.dim
+        out = np.zeros((len(rows), stepping.rates_width(dim)))
         for field in self.fields:
             if field.particles is particles and field.name == "rho":
-                out[:, stepping.RATE_DRHO] = getattr(particles, field.carried)[rows]
+                out[:, dim + stepping.RATE_DRHO] = getattr(particles, field.carried)[rows]
         return out
 
     def take_carried(self, particles: ParticleSet, rates: np.ndarray) -> None:
@@ -324,7 +325,7 @@ class KickDriftKick:
         n = particles.n_owned
         for field in self.fields:
             if field.particles is particles and field.name == "rho":
-                getattr(particles, field.carried)[:n] = rates[:, stepping.RATE_DRHO]
+                getattr(particles, field.carried)[:n] = rates[:, particles.dim + stepping.RATE_DRHO]
 
     def undo_step(self, fluid: ParticleSet) -> None:
         """Put the owned fluid and its carried rates back where the last step

@@ -3,7 +3,8 @@
 Each motion gives, at time t, the displacement of its walls from where they
 start, their velocity and their acceleration (the last for dummy walls, whose
 pressure feels g - a_w, Adami et al. 2012). Positions are the exact integral
-of the velocity, not a time-stepped one.
+of the velocity, not a time-stepped one. A motion has as many components as
+its velocity or amplitude (D).
 """
 
 from __future__ import annotations
@@ -36,7 +37,7 @@ class ConstantMotion:
 
     def velocity(self, t: float) -> np.ndarray:
         if not self.start <= t < self.start + self.duration:
-            return np.zeros(2)
+            return np.zeros_like(self.u)
         s = t - self.start
         return self.u * (s / self.ramp) if s < self.ramp else self.u.copy()
 
@@ -44,7 +45,7 @@ class ConstantMotion:
         s = t - self.start
         if 0.0 <= s < self.ramp and s < self.duration:
             return self.u / self.ramp
-        return np.zeros(2)
+        return np.zeros_like(self.u)
 
 
 class SineMotion:
@@ -101,7 +102,7 @@ def move_walls(walls, motions, t: float, with_acceleration: bool) -> None:
             walls.acc[mine] = motion.acceleration(t)
 
 
-def fastest_wall(motions, t: float, frame_velocity=(0.0, 0.0)) -> float:
+def fastest_wall(motions, t: float, frame_velocity=0.0) -> float:
     """Largest speed of any wall motion at t relative to a frame moving at
     ``frame_velocity``, m/s (0 without motions)."""
     return max((float(np.linalg.norm(m.velocity(t) - frame_velocity)) for m in motions),

@@ -21,17 +21,22 @@ class CellList:
     run's fixed lattice of cells anchored at ``origin``."""
 
     def __init__(self, pos: np.ndarray, n: int, ids: np.ndarray, cell_size: float, origin):
-        self.ox, self.oy = origin
+        dim = pos.shape[1]
+        self.origin = tuple(float(o) for o in origin)
+        if len(self.origin) != dim:
+            raise ValueError(f"a lattice origin of {len(self.origin)} values for points "
+                             f"in {dim} dimensions")
         self.inv_cell = 1.0 / cell_size
-        self.kx0, self.ky0, self.nx, self.ny = cells.grid_shape(pos, n, self.ox, self.oy,
-                                                               self.inv_cell)
-        self.start, self.items = cells.build_cells(pos, n, ids, self.ox, self.oy, self.inv_cell,
-                                                   self.kx0, self.ky0, self.nx, self.ny)
+        self.lo = np.empty(dim, dtype=np.int64)
+        self.shape = np.empty(dim, dtype=np.int64)
+        cells.grid_shape(pos, n, self.origin, self.inv_cell, self.lo, self.shape)
+        self.start, self.items = cells.build_cells(pos, n, ids, self.origin, self.inv_cell,
+                                                   self.lo, self.shape)
 
     def record(self) -> Grid:
         """The cell list as the neighbour kernels take it."""
-        return Grid(self.start, self.items, float(self.ox), float(self.oy), self.inv_cell,
-                    int(self.kx0), int(self.ky0), int(self.nx), int(self.ny))
+        return Grid(self.start, self.items, self.origin, self.inv_cell,
+                    tuple(int(k) for k in self.lo), tuple(int(k) for k in self.shape))
 
 
 class VerletList:
@@ -77,5 +82,5 @@ def linked_groups(pos: np.ndarray, radius: float) -> np.ndarray:
     ``radius`` share a label (a cell-list search)."""
     n = len(pos)
     pos = np.ascontiguousarray(pos, dtype=np.float64)
-    grid = CellList(pos, n, np.arange(n, dtype=np.int64), radius, (0.0, 0.0))
+    grid = CellList(pos, n, np.arange(n, dtype=np.int64), radius, (0.0,) * pos.shape[1])
     return cluster_labels(pos, n, grid.record(), radius)

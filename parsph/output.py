@@ -29,12 +29,13 @@ def budget(comm, par, fluid, boundary) -> dict:
     """Mass, momentum and energies over all ranks (collective)."""
     f = fluid
     local = budgets.fluid_budget(f.n_owned, f.pos, f.vel, f.rho, f.mass, par.rho0, par.c0,
-                                 par.gamma, 0.0, -par.gravity)
+                                 par.gamma, par.gravity_vector)
     walls = boundary.energy(f) if boundary is not None else 0.0
     # one reduction: the fluid's vector, then the walls' energy and the count
     tot = total(comm, np.append(local, [walls, f.n_owned]))
-    out = budgets.fluid_totals(tot[:budgets.WIDTH])
-    wall_energy, count = tot[budgets.WIDTH:]
+    width = budgets.width(par.dim)
+    out = budgets.fluid_totals(tot[:width])
+    wall_energy, count = tot[width:]
     out["wall_energy"] = wall_energy
     out["total_energy"] = (out["kinetic_energy"] + out["potential_energy"]
                            + out["elastic_energy"] + wall_energy)
@@ -190,9 +191,12 @@ class Snapshots(Hook):
         """The wall lines as set up, for the file's ``/walls`` (the post-processing
         finds the walls there, and their shift in each snapshot)."""
         ln = self.run.lines
-        return {"start": ln.starts, "end": ln.ends, "normal": ln.normals,
-                "name": list(ln.names), "motion": ln.motion,
-                "crossing_depth": self.run.guard.crossing_depth}
+        out = {"start": ln.starts, "end": ln.ends, "normal": ln.normals,
+               "name": list(ln.names), "motion": ln.motion,
+               "crossing_depth": self.run.guard.crossing_depth}
+        if ln.dim == 3:   # a rectangle's two edges from its corner ("end" is the far corner)
+            out["edges"] = ln.edges
+        return out
 
     def snapshot_fields(self) -> dict:
         """This rank's owned particles, fluid then walls, as written: the

@@ -23,11 +23,12 @@ so the values are the same on any number of ranks.
   at ``at`` plus the motion's displacement at the sample's time, and the
   pressure is carried to it with the gradient rho_j (g - a) of the wall's
   frame, a the motion's acceleration then (as for dummy wall particles).
-- Free-surface height at x: the highest y at which the fluid's kernel-weighted
-  volume fraction sum_j W((x, y) - x_j) V_j is at least 1/2 (half the
-  interior value), found on a 1/20 dx ladder and refined by bisection; NaN
-  where no fluid is within 2h of the vertical line. A lone droplet does not
-  reach 1/2, so spray above the surface is not counted.
+- Free-surface height at x (3D: at [x, y]): the highest point of the vertical
+  line there (y in 2D, z in 3D) at which the fluid's kernel-weighted volume
+  fraction sum_j W(x - x_j) V_j is at least 1/2 (half the interior value),
+  found on a 1/20 dx ladder and refined by bisection; NaN where no fluid is
+  within 2h of the line. A lone droplet does not reach 1/2, so spray above
+  the surface is not counted.
 """
 
 from __future__ import annotations
@@ -50,7 +51,9 @@ class Probes(Hook):
         """``motions``: the case's motion objects by name (those probes ride with)."""
         self.interval = cfg.interval
         self.points = [(p.name, np.array(p.at, dtype=float)) for p in cfg.pressure]
-        self.columns = [(p.name, float(p.x)) for p in cfg.elevation]
+        #: elevation probes' horizontal coordinates: [x] in 2D, [x, y] in 3D
+        self.columns = [(p.name, np.array([p.x] + ([p.y] if par.dim == 3 else []), dtype=float))
+                        for p in cfg.elevation]
         motions = motions or {}
         self.rides = [motions.get(p.motion) for p in list(cfg.pressure) + list(cfg.elevation)]
         self.motion_names = [p.motion for p in list(cfg.pressure) + list(cfg.elevation)]
@@ -78,16 +81,18 @@ class Probes(Hook):
         return t >= self.next_sample * self.interval * (1.0 - 1e-12)
 
     def accelerations(self, t: float) -> list:
-        """Per pressure probe, the acceleration (2,) of the frame it rides in at t."""
-        return [np.zeros(2) if m is None else np.asarray(m.acceleration(t), dtype=float)
+        """Per pressure probe, the acceleration (D,) of the frame it rides in at t."""
+        return [np.zeros(self.par.dim) if m is None else np.asarray(m.acceleration(t), dtype=float)
                 for m in self.rides[:len(self.points)]]
 
     def where(self, t: float):
-        """(pressure probes' points, elevation probes' x) at time t."""
-        shift = [np.zeros(2) if m is None else m.displacement(t) for m in self.rides]
+        """(pressure probes' points, elevation probes' horizontal coordinates) at
+        time t."""
+        dim = self.par.dim
+        shift = [np.zeros(dim) if m is None else m.displacement(t) for m in self.rides]
         points = [at + shift[k] for k, (_, at) in enumerate(self.points)]
         k0 = len(self.points)
-        columns = [x + shift[k0 + k][0] for k, (_, x) in enumerate(self.columns)]
+        columns = [x + shift[k0 + k][:dim - 1] for k, (_, x) in enumerate(self.columns)]
         return points, columns
 
     def step_end(self, run, report) -> None:
@@ -102,10 +107,9 @@ class Probes(Hook):
         frames = self.accelerations(t)
         mine = []
         for at in points:
-            near = np.flatnonzero(np.hypot(pos[:, 0] - at[0], pos[:, 1] - at[1]) < self.reach)
-            mine.append(near)
+            mine.append(np.flatnonzero(_distance(pos, at) < self.reach))
         for x in columns:
-            mine.append(np.flatnonzero(np.abs(pos[:, 0] - x) < self.reach))
+            mine.append(np.flatnonzero(_distance(pos[:, :-1], x) < self.reach))
         sent = []
         for near in mine:
             p = np.empty(len(near))
@@ -118,7 +122,7 @@ class Probes(Hook):
                 parts = [g[k] for g in gathered]
                 i = np.concatenate([q[0] for q in parts])
                 order = np.argsort(i, kind="stable")
-                xy = np.concatenate([q[1] for q in parts]).reshape(-1, 2)[order]
+                xy = np.concatenate([q[1] for q in parts]).reshape(-1, self.par.dim)[order]
                 vol = np.concatenate([q[2] for q in parts])[order]
                 p = np.concatenate([q[3] for q in parts])[order]
                 density = np.concatenate([q[4] for q in parts])[order]
@@ -131,9 +135,9 @@ class Probes(Hook):
             self.next_sample = next_on_grid(t, self.interval)
 
     def _weights(self, at, xy):
-        r = np.hypot(xy[:, 0] - at[0], xy[:, 1] - at[1])
+        r = _distance(xy, at)
         w = np.empty(len(r))
-        kernel_values(r, self.par.h, self.par.kernel, w)
+        kernel_values(r, self.par.h, self.par.kernel, self.par.dim, w)
         return w
 
     def _pressure(self, at, xy, vol, p, density, frame_acc) -> float:
@@ -141,21 +145,26 @@ class Probes(Hook):
         total = math.fsum(wv)
         if total < 0.1:
             return math.nan
-        # P_j + rho_j (g - a) . (x - x_j), gravity along -y, a the probe frame's
-        # acceleration (0 for a fixed probe)
-        gx, gy = -frame_acc[0], -self.par.gravity - frame_acc[1]
-        carried = p + density * (gx * (at[0] - xy[:, 0]) + gy * (at[1] - xy[:, 1]))
+        # P_j + rho_j (g - a) . (x - x_j), gravity along the last axis, a the probe
+        # frame's acceleration (0 for a fixed probe)
+        g = [-frame_acc[0]] + [gd - ad for gd, ad in zip(self.par.gravity_vector[1:],
+                                                        frame_acc[1:])]
+        lift = g[0] * (at[0] - xy[:, 0])
+        for d in range(1, len(g)):
+            lift = lift + g[d] * (at[d] - xy[:, d])
+        carried = p + density * lift
         return math.fsum(wv * carried) / total
 
     def _fullness(self, x, y, xy, vol) -> float:
-        return math.fsum(self._weights((x, y), xy) * vol)
+        """The fluid's volume fraction at height y on the vertical line through x."""
+        return math.fsum(self._weights(np.append(x, y), xy) * vol)
 
     def _surface(self, x, xy, vol) -> float:
         if len(xy) == 0:
             return math.nan
         step = 0.05 * self.par.dx
-        y = float(xy[:, 1].max()) + self.reach
-        bottom = float(xy[:, 1].min()) - self.reach
+        y = float(xy[:, -1].max()) + self.reach
+        bottom = float(xy[:, -1].min()) - self.reach
         while y > bottom and self._fullness(x, y, xy, vol) < 0.5:
             y -= step
         if y <= bottom:
@@ -181,7 +190,7 @@ class Probes(Hook):
 
     def descriptions(self) -> dict:
         out = {name: {"kind": "pressure", "at": at, "unit": "Pa"} for name, at in self.points}
-        out.update({name: {"kind": "elevation", "x": x, "unit": "m"}
+        out.update({name: {"kind": "elevation", **dict(zip("xy", x.tolist())), "unit": "m"}
                     for name, x in self.columns})
         for name, motion in zip(self.names(), self.motion_names):
             if motion:   # where it starts, riding with this motion
@@ -198,3 +207,12 @@ class Probes(Hook):
                     [math.nan] * len(self.times)
         if self.interval > 0.0:
             self.next_sample = next_on_grid(t, self.interval)
+
+
+def _distance(points: np.ndarray, at) -> np.ndarray:
+    """|points - at| per row (np.hypot in 2D, as the probes always measured)."""
+    if points.shape[1] == 1:
+        return np.abs(points[:, 0] - at[0])
+    if points.shape[1] == 2:
+        return np.hypot(points[:, 0] - at[0], points[:, 1] - at[1])
+    return np.sqrt(((points - at) ** 2).sum(axis=1))

@@ -17,7 +17,7 @@ from . import boundary
 from .config import AUTO, CaseConfig, CaseError, wall_spacing
 from .kernels import records
 from .kernels.smoothing import KERNELS, SUPPORT, normalisation
-from .geometry import (WallLines, _drop_close, behind_lines, hydrostatic_density,
+from .geometry import (WallLines, _drop_close, behind_lines, horizontal, hydrostatic_density,
                        surface_height, wall_lines, water_surface)
 from .particles import Kind, ParticleSet
 
@@ -80,9 +80,15 @@ class Parameters:
         nu = self.kinematic_viscosity
         return 0.125 * self.h * self.h / nu if nu > 0.0 else math.inf
 
+    @property
+    def gravity_vector(self) -> tuple:
+        """(0, -g) in 2D, (0, 0, -g) in 3D."""
+        return (0.0,) * (self.dim - 1) + (-self.gravity,)
+
     def flow(self) -> records.Flow:
-        """Gravity along -y, and the delta-SPH constants."""
-        return records.Flow(0.0, -self.gravity, 2.0 * self.delta * self.h * self.c0,
+        """Gravity along the last axis, downwards (-y in 2D, -z in 3D), and the
+        delta-SPH constants."""
+        return records.Flow(self.gravity_vector, 2.0 * self.delta * self.h * self.c0,
                             self.rho0 / (self.c0 * self.c0))
 
 
@@ -110,10 +116,19 @@ def check_size(case: CaseConfig, par: Parameters = None, memory: float = None) -
     par = par or resolve_parameters(case)
     fluid = 0.0
     for b in case.fluid:
-        fluid += (math.floor((b.x[1] - b.x[0]) / par.dx + 1e-9)
-                  * math.floor((b.y[1] + b.hump_height - b.y[0]) / par.dx + 1e-9))
+        count = (math.floor((b.x[1] - b.x[0]) / par.dx + 1e-9)
+                 * math.floor((b.y[1] + b.hump_height - b.y[0]) / par.dx + 1e-9))
+        if b.z is not None:
+            count *= math.floor((b.z[1] - b.z[0]) / par.dx + 1e-9)
+        fluid += count
     rows = boundary.method_class(case.boundary.method).wall_rows(par)
-    walls = sum((math.dist(w.start, w.end) / par.wall_spacing + 1) * rows for w in case.walls)
+    if case.dim == 2:
+        walls = sum((math.dist(w.start, w.end) / par.wall_spacing + 1) * rows
+                    for w in case.walls)
+    else:   # every face of a box, each (extent / spacing + 1)^2 rows
+        lines = wall_lines(case)
+        walls = sum(np.prod(np.linalg.norm(e, axis=1) / par.wall_spacing + 1) * rows
+                    for e in lines.edges)
     if memory is None:
         memory = os.sysconf("SC_PAGE_SIZE") * os.sysconf("SC_PHYS_PAGES")
     need = (fluid + walls) * BYTES_PER_PARTICLE
@@ -130,13 +145,18 @@ def build_scene(case: CaseConfig) -> Scene:
     method = boundary.method_class(case.boundary.method)
     lines = wall_lines(case)
     fluid = build_fluid(case, par, lines)
-    walls = build_walls(lines, par, method, len(fluid), lambda x: water_surface(case, x))
+    walls = build_walls(lines, par, method, len(fluid), lambda x: water_surface(case, x),
+                        case.dim)
     return Scene(par, fluid, walls, lines, removal_box(case, par), method)
 
 
 def water_depth(case: CaseConfig) -> float:
     """Height of the water's top (a hump's crest included) above the lowest wall
     (or the water's bottom)."""
+    if case.dim == 3:
+        top = max(b.z[1] for b in case.fluid)
+        bottom = min([w.z[0] for w in case.walls] or [b.z[0] for b in case.fluid])
+        return top - bottom
     top = max(b.y[1] + b.hump_height for b in case.fluid)
     if case.walls:
         bottom = min(min(w.start[1], w.end[1]) for w in case.walls)
@@ -163,7 +183,7 @@ def resolve_parameters(case: CaseConfig) -> Parameters:
                       gravity=ph.gravity, depth=depth, c0=c0, alpha=ph.alpha, beta=ph.beta,
                       wall_spacing=spacing, boundary=bd.method,
                       kernel=KERNELS[case.particles.kernel], delta=ph.density_diffusion,
-                      kinematic_viscosity=ph.viscosity, slip=bd.slip, wall=wall)
+                      kinematic_viscosity=ph.viscosity, slip=bd.slip, wall=wall, dim=case.dim)
 
 
 def lattice(lo: float, hi: float, dx: float) -> np.ndarray:
@@ -179,38 +199,51 @@ def build_fluid(case: CaseConfig, par: Parameters, lines: WallLines,
 
     The pressure at depth d below the local surface is rho0 g d; the density is
     its inverse Tait value, so that still water starts still. Each particle
-    carries the volume dx^2: m = rho dx^2.
+    carries the volume dx^D: m = rho dx^D.
     """
     blocks = []
     clearance = case.particles.wall_clearance
     clearance = 0.5 * par.dx if clearance == AUTO else float(clearance)
     for k, b in enumerate(case.fluid):
-        top = b.y[1] + b.hump_height
-        xs, ys = np.meshgrid(lattice(*b.x, par.dx), lattice(b.y[0], top, par.dx), indexing="xy")
-        p = np.column_stack([xs.ravel(), ys.ravel()])
-        p = p[p[:, 1] < surface_height(b, p[:, 0])]
+        p = _block_lattice(b, par.dx, case.dim)
         # water fills what is in front of the walls, half a spacing clear of them
         # unless asked otherwise
         p = p[~behind_lines(p, lines, clearance * (1.0 - 1e-9))]
         if len(p) == 0:
-            raise CaseError(f"fluid[{k}] = x {list(b.x)}, y {list(b.y)}: no water left: "
+            where = ", ".join(f"{axis} {list(getattr(b, axis))}" for axis in "xyz"[:case.dim])
+            raise CaseError(f"fluid[{k}] = {where}: no water left: "
                             f"it is all behind (or within particles.wall_clearance = "
                             f"{clearance:g} m of) the walls")
         blocks.append(p)
-    pos = np.concatenate(blocks) if blocks else np.empty((0, 2))
-    rho = hydrostatic_density(pos, water_surface(case, pos[:, 0]), par)
-    mass = rho * par.dx * par.dx
+    pos = np.concatenate(blocks) if blocks else np.empty((0, case.dim))
+    rho = hydrostatic_density(pos, water_surface(case, horizontal(pos)), par)
+    mass = rho
+    for _ in range(case.dim):   # rho dx^D, multiplied in the order 2D always did
+        mass = mass * par.dx
     ids = first_id + np.arange(len(pos), dtype=np.int64)
     kind = np.full(len(pos), Kind.FLUID, dtype=np.int8)
     return ParticleSet(pos, np.zeros_like(pos), rho, mass, ids, kind)
 
 
+def _block_lattice(b, dx: float, dim: int) -> np.ndarray:
+    """The lattice points of a water block, x fastest, then y (then z); in 2D
+    under its top, a hump included."""
+    if dim == 3:
+        zs, ys, xs = np.meshgrid(lattice(*b.z, dx), lattice(*b.y, dx), lattice(*b.x, dx),
+                                 indexing="ij")
+        return np.column_stack([xs.ravel(), ys.ravel(), zs.ravel()])
+    top = b.y[1] + b.hump_height
+    xs, ys = np.meshgrid(lattice(*b.x, dx), lattice(b.y[0], top, dx), indexing="xy")
+    p = np.column_stack([xs.ravel(), ys.ravel()])
+    return p[p[:, 1] < surface_height(b, p[:, 0])]
+
+
 def build_walls(lines: WallLines, par: Parameters, method, first_id: int,
-                surface) -> ParticleSet:
+                surface, dim: int = 2) -> ParticleSet:
     """Wall particles where the boundary method puts them (``method.wall_points``),
     with its mass and initial density; particles closer than half the spacing to
     one already placed (shared corners) are dropped. ``surface(x)`` is the
-    water's top at x as set up."""
+    water's top at the horizontal coordinates x as set up."""
     points = method.wall_points(lines, par)
     if points:
         keep = _drop_close(np.concatenate([p for p, _ in points]), 0.5 * par.wall_spacing)
@@ -219,7 +252,7 @@ def build_walls(lines: WallLines, par: Parameters, method, first_id: int,
         motion = np.concatenate([np.full(len(p), m) for (p, _), m
                                  in zip(points, lines.motion)])[keep]
     else:
-        pos, normal, motion = np.empty((0, 2)), np.empty((0, 2)), np.empty(0, dtype=int)
+        pos, normal, motion = np.empty((0, dim)), np.empty((0, dim)), np.empty(0, dtype=int)
     n = len(pos)
     ids = first_id + np.arange(n, dtype=np.int64)
     kind = np.where(motion >= 0, Kind.MOVING_WALL, Kind.FIXED_WALL).astype(np.int8)
@@ -232,7 +265,17 @@ def build_walls(lines: WallLines, par: Parameters, method, first_id: int,
 
 def removal_box(case: CaseConfig, par: Parameters):
     """Region outside which fluid particles are removed (the case's ``domain``):
-    ((x_min, x_max), (y_min, y_max))."""
+    ((x_min, x_max), (y_min, y_max)[, (z_min, z_max)]): open above."""
+    if case.dim == 3:
+        pad = par.support
+        out = []
+        for a, key in enumerate(("x", "y", "z")):
+            given = getattr(case.domain, key)
+            values = [v for b in case.fluid for v in getattr(b, key)]
+            values += [v for w in case.walls for v in getattr(w, key)]
+            out.append(tuple(given) if given else
+                       (min(values) - pad, max(values) + pad if key != "z" else math.inf))
+        return tuple(out)
     xs = [v for b in case.fluid for v in b.x] + [p[0] for w in case.walls for p in (w.start, w.end)]
     ys = [v for b in case.fluid for v in b.y] + [p[1] for w in case.walls for p in (w.start, w.end)]
     pad = par.support

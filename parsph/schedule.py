@@ -78,28 +78,29 @@ class NeighbourSchedule:
             return out
         wall_speed = fastest_wall(self.motions, t) if self.walls_move else 0.0
         if self.frame is None:
-            (sx, sy), (ux, uy), frame_speed = (0.0, 0.0), (0.0, 0.0), wall_speed
+            shift = frame_v = np.zeros(fluid.dim)
+            frame_speed = wall_speed
         else:
-            (sx, sy) = self.frame.displacement(t) - self.frame_at_build
-            (ux, uy) = velocity = self.frame.velocity(t)
+            shift = np.asarray(self.frame.displacement(t) - self.frame_at_build, dtype=float)
+            frame_v = velocity = np.asarray(self.frame.velocity(t), dtype=float)
             frame_speed = fastest_wall(self.motions, t, velocity)
         # squared: displacement, speed; the same in the frame
         largest = np.zeros(neighbours.MEASURES_WIDTH)
         neighbours.displacement_measures(fluid.pos, self.pos_at_build, fluid.vel,
-                                         fluid.n_owned, sx, sy, ux, uy, largest)
+                                         fluid.n_owned, shift, frame_v, largest)
         out = np.zeros(len(MEASURES))
         # the kernel's entries in the order of these (MOVED .. FRAME_SPEED)
         out[MOVED:FRAME_SPEED + 1] = np.sqrt(largest)
         if self.walls_move and len(walls):
             moving = np.zeros(neighbours.MEASURES_WIDTH)
             neighbours.displacement_measures(walls.pos, self.walls_at_build, walls.vel,
-                                             len(walls), sx, sy, ux, uy, moving)
+                                             len(walls), shift, frame_v, moving)
             out[MOVED] = max(out[MOVED], math.sqrt(moving[neighbours.DISPLACED]))
             out[FRAME_MOVED] = max(out[FRAME_MOVED],
                                    math.sqrt(moving[neighbours.FRAME_DISPLACED]))
             out[SPEED] = max(out[SPEED], wall_speed)
             out[FRAME_SPEED] = max(out[FRAME_SPEED], frame_speed)
-        out[FRAME_SHIFT] = math.hypot(sx, sy)
+        out[FRAME_SHIFT] = math.hypot(*shift.tolist())
         return out
 
     def due(self, fluid, walls, t: float, dt_next: float) -> bool:

@@ -92,7 +92,7 @@ class Simulation:
                                  skin=skin, rebalance_threshold=case.parallel.rebalance,
                                  log=self.log)
         self.exchange.distribute(fluid, walls)
-        origin = (scene.box[0][0], scene.box[1][0])
+        origin = tuple(lo for lo, _ in scene.box)
         self.boundary = method(par, walls, skin, origin) if len(self.lines) else None
         self.evaluator = RateEvaluator(par, self.boundary, skin, origin)
         if restart is not None:

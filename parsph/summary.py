@@ -73,8 +73,8 @@ class Summary:
             f"mass lost through outflow: {lost}; mass kept "
             f"{self.mass_final:.9g} of {self.mass_initial:.9g} kg",
             f"energy {self.energy_initial:.6g} -> {self.energy_final:.6g} J "
-            f"(change {de:+.4g} J); final momentum ({self.momentum_final[0]:.4g}, "
-            f"{self.momentum_final[1]:.4g}) kg m/s",
+            f"(change {de:+.4g} J); final momentum ("
+            + ", ".join(f"{v:.4g}" for v in self.momentum_final) + ") kg m/s",
             f"largest |rho/rho0 - 1| {self.largest_density_deviation:.3g}, largest speed "
             f"{self.largest_speed:.4g} m/s, closest approach of the fluid to a wall line "
             f"{self.closest_wall_approach:.3g} m",

@@ -44,7 +44,7 @@ def test_no_slip_needs_walls_in_the_sums_and_a_viscosity(tmp_path):
     # wrong types
     ("time.end=soon", ["time.end", "soon", "expected a number"]),
     ("particles.dx=[1,2]", ["particles.dx", "expected a number"]),
-    ("walls.0.start=3", ["walls[0].start", "expected a pair"]),
+    ("walls.0.start=3", ["walls[0].start", "expected [x, y]"]),
     ("fluid=none", ["fluid", "expected a list"]),
     ("output.progress=maybe", ["output.progress", "maybe", "true, false or 'auto'"]),
     ("physics=7", ["physics", "expected a mapping"]),

@@ -31,7 +31,7 @@ def diffusion_rates(amplitude, with_top=False):
     m = len(pos)
     eos = records.Tait(RHO0, C0, 7.0, RHO0 * C0 * C0 / 7.0)
     visc = records.Viscosity(0.0, 0.0, False, 0.0, 0.0)
-    flow = records.Flow(0.0, -G, 2.0 * DELTA * H * C0, RHO0 / (C0 * C0))
+    flow = records.Flow((0.0, -G), 2.0 * DELTA * H * C0, RHO0 / (C0 * C0))
     drho, _ = lattice_rates(pos, np.zeros_like(pos), rho, np.full(m, RHO0 * DX * DX),
                             CUBIC_SPLINE, H, eos, visc, flow)
     edge = SUPPORT * H

@@ -46,13 +46,19 @@ def test_scan_finds_the_fastest_and_the_densest():
     assert kernels.scan_fluid(4, pos, vel, rho, 1000.0, 0.2, 6.0)[0] == kernels.OK
 
 
+def _passage(n, p0, p1, starts_then, ends_then, starts, ends, normals, depth):
+    """The guard's call in 2D: segments from start to end, their one edge end - start."""
+    return kernels.wall_passage(n, p0, p1, starts_then, starts, (ends - starts)[:, None, :],
+                                normals, depth)
+
+
 def test_wall_clearance_signed_and_within_length():
     floor = (np.array([[0.0, 0.0]]), np.array([[1.0, 0.0]]), np.array([[0.0, 1.0]]))
     pos = np.array([[0.5, 0.02], [0.3, -0.001], [1.5, -0.5]])   # the last is past the end
     def clearance(n, p):
         # each point where it started, no crossing depth: the clearance alone
         starts, ends, normals = floor
-        return kernels.wall_passage(n, p, p, starts, ends, starts, ends, normals, math.inf)[:3]
+        return _passage(n, p, p, starts, ends, starts, ends, normals, math.inf)[:3]
     d, i, w = clearance(3, pos)
     assert (i, w) == (1, 0) and d == pytest.approx(-0.001)
     d, i, w = clearance(1, pos)
@@ -78,7 +84,7 @@ TANK = (np.array([[0.0, 0.0], [0.0, 0.0]]), np.array([[0.0, 0.5], [1.0, 0.0]]),
 def test_wall_passage_tells_a_crossing_from_spill_over(start, end, depth, crossed):
     starts, ends, normals = TANK
     p0, p1 = np.array([start]), np.array([end])
-    *_, found, i, w = kernels.wall_passage(1, p0, p1, starts, ends, starts, ends, normals, depth)
+    *_, found, i, w = _passage(1, p0, p1, starts, ends, starts, ends, normals, depth)
     assert found == pytest.approx(crossed)
     assert (i >= 0) == (crossed > 0)
     if crossed:
@@ -93,17 +99,17 @@ def test_wall_passage_in_the_frame_of_a_moving_wall():
     shift = np.array([0.003, 0.0])
     p0 = np.array([[0.001, 0.2], [0.001, 0.3]])
     p1 = np.array([[0.002, 0.2], [0.005, 0.3]])
-    clear, _, _, found, i, w = kernels.wall_passage(2, p0, p1, starts, ends, starts + shift,
+    clear, _, _, found, i, w = _passage(2, p0, p1, starts, ends, starts + shift,
                                                     ends + shift, normals, 0.0)
     assert (i, w) == (0, 0) and found == pytest.approx(0.001)
     assert clear == pytest.approx(-0.001)
     # seen from the fixed frame the same particle did not cross x = 0
-    *_, i, _ = kernels.wall_passage(2, p0, p1, starts, ends, starts, ends, normals, 0.0)
+    *_, i, _ = _passage(2, p0, p1, starts, ends, starts, ends, normals, 0.0)
     assert i == -1
 
 
 def _passage_by_definition(n, p0, p1, starts_then, starts, ends, normals, depth):
-    """wall_passage's answer taken literally, wall by wall and particle by particle."""
+    """_passage's answer taken literally, wall by wall and particle by particle."""
     best, best_at, crossed, cross_at = math.inf, (-1, -1), 0.0, (-1, -1)
     for w in range(len(starts)):
         for i in range(n):
@@ -145,7 +151,7 @@ def test_wall_passage_matches_its_definition(seed):
     # over the top of the left wall and down behind it in one step: no crossing
     p0[41], p1[41] = (0.0025, 0.52), (-0.03, 0.49)
     depth = 0.001
-    got = kernels.wall_passage(n, p0, p1, starts, ends, *moved, normals, depth)
+    got = _passage(n, p0, p1, starts, ends, *moved, normals, depth)
     best, best_at, crossed, cross_at = _passage_by_definition(n, p0, p1, starts, *moved,
                                                               normals, depth)
     assert got[0] == best and (got[1], got[2]) == best_at

@@ -24,7 +24,7 @@ from typing import Callable
 import numpy as np
 
 from ..geometry import layer_points
-from ..kernels.state import RHO, WIDTH
+from ..kernels.state import RHO, width
 from ..neighbour_lists import VerletList
 from ..particles import ParticleSet
 
@@ -57,7 +57,7 @@ class BoundaryMethod:
     # ------------------------------------------------------------------ set-up
     @classmethod
     def wall_points(cls, lines, par) -> list:
-        """Per wall of ``lines``: (points (P, 2), inward normals (P, 2))."""
+        """Per wall of ``lines``: (points (P, D), inward normals (P, D))."""
         raise NotImplementedError
 
     @classmethod
@@ -146,7 +146,7 @@ class LayeredWalls(BoundaryMethod):
 
     @classmethod
     def wall_mass(cls, par) -> float:
-        return par.rho0 * par.wall_spacing ** 2
+        return par.rho0 * par.wall_spacing ** par.dim
 
     @classmethod
     def halo_widths(cls, par, skin: float):
@@ -168,7 +168,7 @@ class LayeredWalls(BoundaryMethod):
         # wall cells as large as the fluid's
         self.fluid_to_walls = VerletList(par.support, skin, False, origin, par.support + skin)
         self.walls_to_fluid = VerletList(par.support, skin, False, origin, par.support + skin)
-        self.wall_state = np.empty((0, WIDTH))
+        self.wall_state = np.empty((0, width(par.dim)))
 
     def rebuild_lists(self, fluid: ParticleSet) -> None:
         self.fluid_to_walls.build(fluid, self.walls)
@@ -180,5 +180,5 @@ class LayeredWalls(BoundaryMethod):
         """Size the per-wall buffers for ``n_walls`` entries (after a rebuild)."""
         if self.wall_state.shape[0] != n_walls:
             # walls at rest density until the first evaluation fills them
-            self.wall_state = np.zeros((n_walls, WIDTH))
+            self.wall_state = np.zeros((n_walls, width(self.par.dim)))
             self.wall_state[:, RHO] = self.par.rho0

@@ -130,19 +130,42 @@ def _parse_field(meta, value, where):
             allowed = "true, false or 'auto'" if meta["auto"] else "true or false"
             raise CaseError(f"{where} = {_show(value)}: expected {allowed}")
         return value
-    if kind in ("interval", "point"):
+    if kind == "point":
+        if value is None and meta.get("optional"):
+            return None
+        if not isinstance(value, (list, tuple)) or len(value) not in (2, 3):
+            raise CaseError(f"{where} = {_show(value)}: expected [x, y] (2D) or [x, y, z] (3D)")
+        out = tuple(_real(v, f"{where}[{k}]") for k, v in enumerate(value))
+        if not all(math.isfinite(v) for v in out):
+            raise CaseError(f"{where} = {_show(value)}: coordinates must be finite")
+        return out
+    if kind == "interval":
         if value is None and meta.get("optional"):
             return None
         if not isinstance(value, (list, tuple)) or len(value) != 2:
-            shape = "[low, high]" if kind == "interval" else "[x, y]"
-            raise CaseError(f"{where} = {_show(value)}: expected a pair {shape}")
+            raise CaseError(f"{where} = {_show(value)}: expected a pair [low, high]")
         a = _real(value[0], f"{where}[0]")
         b = _real(value[1], f"{where}[1]")
-        if kind == "point" and not (math.isfinite(a) and math.isfinite(b)):
-            raise CaseError(f"{where} = {_show(value)}: coordinates must be finite")
-        if kind == "interval" and not a < b:
-            raise CaseError(f"{where} = {_show(value)}: expected [low, high] with low < high")
+        if meta.get("flat") and a == b:
+            if not math.isfinite(a):
+                raise CaseError(f"{where} = {_show(value)}: must be finite")
+            return (a, b)
+        if not a < b:
+            relation = "low <= high" if meta.get("flat") else "low < high"
+            raise CaseError(f"{where} = {_show(value)}: expected [low, high] with {relation}")
         return (a, b)
+    if kind == "choices":
+        if isinstance(value, str):
+            value = [value]
+        if not isinstance(value, list) or not all(isinstance(v, str) for v in value):
+            raise CaseError(f"{where} = {_show(value)}: expected a list of names")
+        for v in value:
+            if v not in meta["choices"]:
+                raise CaseError(f"{where} = {_show(value)}: {v!r} is not one of "
+                                + ", ".join(repr(c) for c in meta["choices"]))
+        if len(set(value)) != len(value):
+            raise CaseError(f"{where} = {_show(value)}: a name is given twice")
+        return tuple(value)
     if kind == "section":
         return _build(meta["cls"], value, where)
     if kind == "named":

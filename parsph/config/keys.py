@@ -46,14 +46,22 @@ def flag(default, doc="", *, auto=False):
     return _spec(default, "flag", doc, auto=auto)
 
 
-def interval(default=dataclasses.MISSING, doc="", *, optional=False):
-    """An ordered pair [low, high] of reals, low < high (infinite ends allowed)."""
-    return _spec(default, "interval", doc, optional=optional)
+def interval(default=dataclasses.MISSING, doc="", *, optional=False, flat=False):
+    """An ordered pair [low, high] of reals, low < high (infinite ends allowed);
+    with ``flat``, low = high (finite) is allowed too."""
+    return _spec(default, "interval", doc, optional=optional, flat=flat)
 
 
 def point(default=dataclasses.MISSING, doc="", *, optional=False):
-    """A point [x, y] (or a vector), finite."""
+    """A point [x, y] or [x, y, z] (or a vector), finite; that it has the case's
+    dimension is a rule of the whole case (:mod:`parsph.config.rules`)."""
     return _spec(default, "point", doc, optional=optional)
+
+
+def choices(default, doc="", *, allowed):
+    """A list of names, each one of ``allowed``, none twice (one name alone
+    may be given without the list)."""
+    return _spec(default, "choices", doc, choices=allowed)
 
 
 def section(cls, doc=""):

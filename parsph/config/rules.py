@@ -14,10 +14,105 @@ from .engine import _build, _show, apply_override, load_raw
 from .keys import AUTO, CaseError
 from .schema import CaseConfig
 
+def dimension(case: CaseConfig) -> int:
+    """D of a case: 3 when its water blocks have z ranges, else 2."""
+    return case.dim
+
+
+#: the keys of a wall entry in each dimension
+_WALL_KEYS = {2: ("start", "end", "angle", "length"), 3: ("x", "y", "z", "open")}
+_SIDES = {2: ("auto", "left", "right"), "rectangle": ("auto", "positive", "negative"),
+          "box": ("auto", "inside", "outside")}
+
+
+def _check_dimension(case: CaseConfig, dim: int) -> None:
+    """Every block, wall, point and vector of the case in the case's D."""
+    for k, b in enumerate(case.fluid):
+        if (b.z is not None) != (dim == 3):
+            raise CaseError(f"fluid[{k}].z: " + ("missing; the other blocks are 3D (they have "
+                            "z), so every block needs z" if dim == 3 else
+                            f"given, but fluid[0] has none; give z to every block (3D) or "
+                            f"to none (2D)"))
+        if dim == 3 and b.hump_height > 0.0:
+            raise CaseError(f"fluid[{k}].hump_height = {b.hump_height:g}: humps are 2D only "
+                            "(a case with z ranges is 3D)")
+    other = 5 - dim
+    for k, w in enumerate(case.walls):
+        for key in _WALL_KEYS[other]:
+            if getattr(w, key) not in (None, ()):
+                raise CaseError(
+                    f"walls[{k}].{key}: a {other}D key, but the case is {dim}D (its water "
+                    + ("blocks have z" if dim == 3 else "blocks have no z") + "); a "
+                    + ("3D wall is given by x, y and z" if dim == 3 else
+                       "2D wall is given by start and end") )
+    vectors = [(f"probes.pressure[{k}].at", p.at) for k, p in enumerate(case.probes.pressure)]
+    for name, m in case.motions.items():
+        vectors += [(f"motions.{name}.velocity", m.velocity),
+                    (f"motions.{name}.amplitude", m.amplitude)]
+    for key, v in vectors:
+        if v is not None and len(v) != dim:
+            raise CaseError(f"{key} = {list(v)}: {len(v)} components in a {dim}D case; give "
+                            + ("[x, y, z]" if dim == 3 else "[x, y]"))
+    for k, p in enumerate(case.probes.elevation):
+        if (p.y is not None) != (dim == 3):
+            raise CaseError(f"probes.elevation[{k}].y: " + (
+                "missing; in 3D the height is measured on the vertical line through [x, y]"
+                if dim == 3 else "a 3D key, but the case is 2D (its water blocks have no z)"))
+
+
+def _resolve_3d_wall(k: int, w):
+    """A 3D wall's kind, 'rectangle' (one of x, y, z flat) or 'box' (none)."""
+    for key in ("x", "y", "z"):
+        if getattr(w, key) is None:
+            raise CaseError(f"walls[{k}].{key}: missing; a 3D wall is given by x, y and z "
+                            "ranges (one of them flat, [a, a], for a rectangle)")
+    flat = [key for key in ("x", "y", "z") if getattr(w, key)[0] == getattr(w, key)[1]]
+    if len(flat) > 1:
+        raise CaseError(f"walls[{k}].{flat[1]} = {list(getattr(w, flat[1]))}: the wall has "
+                        f"zero area ({' and '.join(flat)} are both flat); one of x, y, z may "
+                        "be flat (a rectangle), or none (a box)")
+    kind = "rectangle" if flat else "box"
+    if kind == "rectangle" and w.open:
+        raise CaseError(f"walls[{k}].open = {list(w.open)}: faces of a box, but this wall is "
+                        f"a rectangle ({flat[0]} is flat)")
+    if w.side not in _SIDES[kind]:
+        raise CaseError(f"walls[{k}].side = {w.side!r}: a 3D {kind}'s side is one of "
+                        + ", ".join(repr(s) for s in _SIDES[kind]))
+    return kind
+
+
 def _resolve_walls(case: CaseConfig) -> CaseConfig:
-    """Walls given by angle and length get their end; motions must exist."""
+    """Walls given by angle and length get their end; motions must exist; every
+    part of the case in one dimension; vectors left out are zero vectors."""
+    dim = dimension(case)
+    _check_dimension(case, dim)
+    zero = (0.0,) * dim
+    motions = {name: dataclasses.replace(
+        m, velocity=zero if m.velocity is None else m.velocity,
+        amplitude=zero if m.amplitude is None else m.amplitude)
+        for name, m in case.motions.items()}
+    case = dataclasses.replace(case, motions=motions)
     walls = []
     for k, w in enumerate(case.walls):
+        if dim == 3:
+            _resolve_3d_wall(k, w)
+            if w.motion and w.motion not in case.motions:
+                allowed = ", ".join(case.motions) or "none are defined"
+                raise CaseError(f"walls[{k}].motion = {w.motion!r}: no such entry in motions "
+                                f"({allowed})")
+            walls.append(w)
+            continue
+        if w.start is None:
+            raise CaseError(f"walls[{k}].start: required key is missing (first end of the "
+                            "wall, [x, y] m)")
+        if w.side not in _SIDES[2]:
+            raise CaseError(f"walls[{k}].side = {w.side!r}: a 2D wall's side is one of "
+                            + ", ".join(repr(s) for s in _SIDES[2]))
+        for key in ("start", "end"):
+            v = getattr(w, key)
+            if v is not None and len(v) != 2:
+                raise CaseError(f"walls[{k}].{key} = {list(v)}: {len(v)} components in a 2D "
+                                "case; give [x, y]")
         given = (w.angle is not None, w.length is not None)
         if w.end is None:
             if not all(given):
@@ -109,8 +204,10 @@ def check_geometry(case: CaseConfig) -> None:
     if spacing > dx:
         raise CaseError(f"boundary.spacing = {spacing:g}: must be <= particles.dx = {dx:g}, "
                         "or the water leaks between wall particles")
+    dim = dimension(case)
+    axes = ("x", "y", "z")[:dim]
     for k, block in enumerate(case.fluid):
-        for axis in ("x", "y"):
+        for axis in axes:
             lo, hi = getattr(block, axis)
             if not (math.isfinite(lo) and math.isfinite(hi)):
                 raise CaseError(f"fluid[{k}].{axis} = [{lo:g}, {hi:g}]: must be finite")
@@ -124,12 +221,14 @@ def check_geometry(case: CaseConfig) -> None:
             if block.hump_x[0] < block.x[0] or block.hump_x[1] > block.x[1]:
                 raise CaseError(f"fluid[{k}].hump_x = {list(block.hump_x)}: must lie within "
                                 f"fluid[{k}].x = {list(block.x)}")
-    for k, wall in enumerate(case.walls):
+    if dim == 3:
+        _check_3d_walls(case, spacing)
+    for k, wall in enumerate(case.walls if dim == 2 else ()):
         length = math.dist(wall.start, wall.end)
         if length < spacing:
             raise CaseError(f"walls[{k}].end = {list(wall.end)}: wall is {length:g} m long, "
                             f"shorter than the wall-particle spacing {spacing:g} m")
-    if case.walls:
+    if case.walls and dim == 2:
         wx = (min(min(w.start[0], w.end[0]) for w in case.walls),
               max(max(w.start[0], w.end[0]) for w in case.walls))
         wy_min = min(min(w.start[1], w.end[1]) for w in case.walls)
@@ -139,10 +238,42 @@ def check_geometry(case: CaseConfig) -> None:
                     f"fluid[{k}] = x {list(block.x)}, y {list(block.y)}: water outside the walls, "
                     f"which span x [{wx[0]:g}, {wx[1]:g}] and start at y = {wy_min:g}")
     dom = case.domain
+    if dim == 2 and dom.z is not None:
+        raise CaseError(f"domain.z = {list(dom.z)}: a 3D key, but the case is 2D (its water "
+                        "blocks have no z)")
     for k, block in enumerate(case.fluid):
-        for axis in ("x", "y"):
+        for axis in axes:
             rng = getattr(dom, axis)
             lo, hi = getattr(block, axis)
             if rng is not None and (lo < rng[0] or hi > rng[1]):
                 raise CaseError(f"domain.{axis} = [{rng[0]:g}, {rng[1]:g}]: does not contain "
                                 f"{_label('fluid', k, block)} ({axis} from {lo:g} to {hi:g})")
+
+
+def _check_3d_walls(case: CaseConfig, spacing: float) -> None:
+    """3D walls: each at least a spacing wide along its extents, and the water
+    within the walls' bounding box, above the lowest of them."""
+    lo = [math.inf] * 3
+    hi = [-math.inf] * 3
+    for k, w in enumerate(case.walls):
+        for a, key in enumerate(("x", "y", "z")):
+            a0, a1 = getattr(w, key)
+            if 0.0 < a1 - a0 < spacing:
+                raise CaseError(f"walls[{k}].{key} = [{a0:g}, {a1:g}]: the wall is "
+                                f"{a1 - a0:g} m wide along {key}, less than the wall-particle "
+                                f"spacing {spacing:g} m")
+            lo[a] = min(lo[a], a0)
+            hi[a] = max(hi[a], a1)
+    if not case.walls:
+        return
+    for k, b in enumerate(case.fluid):
+        ranges = (b.x, b.y, b.z)
+        outside = [key for a, key in enumerate(("x", "y")) if ranges[a][0] < lo[a]
+                   or ranges[a][1] > hi[a]]
+        if ranges[2][0] < lo[2]:
+            outside.append("z")
+        if outside:
+            raise CaseError(
+                f"fluid[{k}] = x {list(b.x)}, y {list(b.y)}, z {list(b.z)}: water outside the "
+                f"walls, which span x [{lo[0]:g}, {hi[0]:g}], y [{lo[1]:g}, {hi[1]:g}] and "
+                f"start at z = {lo[2]:g}")

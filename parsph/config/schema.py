@@ -16,7 +16,7 @@ from ..boundary.catalogue import METHODS
 from ..boundary.catalogue import describe as describe_methods
 from ..boundary.catalogue import method_keys
 from .engine import describe_keys
-from .keys import AUTO, flag, interval, items, named, number, point, section, text
+from .keys import AUTO, choices, flag, interval, items, named, number, point, section, text
 
 #: time schemes (:mod:`parsph.integrate`)
 SCHEMES = ("predictor_corrector", "kick_drift_kick")
@@ -54,7 +54,8 @@ class ParticleConfig:
 
 @dataclass(frozen=True)
 class PhysicsConfig:
-    gravity: float = number(9.81, "gravitational acceleration, m/s^2, acting along -y", ge=0.0)
+    gravity: float = number(9.81, "gravitational acceleration, m/s^2, acting along -y in 2D, "
+                            "-z in 3D", ge=0.0)
     rho0: float = number(1000.0, "reference density, kg/m^3", gt=0.0)
     gamma: float = number(7.0, "Tait exponent", gt=1.0)
     sound_speed_factor: float = number(
@@ -99,18 +100,35 @@ def _boundary_section():
 BoundaryConfig = _boundary_section()
 
 
+#: the faces of a box wall, by axis and side
+BOX_FACES = ("x_min", "x_max", "y_min", "y_max", "bottom", "top")
+
+
 @dataclass(frozen=True)
 class WallConfig:
-    start: tuple = point(doc="first end of the wall, [x, y] m")
+    start: typing.Optional[tuple] = point(None, "2D: first end of the wall, [x, y] m",
+                                          optional=True)
     end: typing.Optional[tuple] = point(
         None, "second end of the wall, [x, y] m (or give angle and length)", optional=True)
     angle: typing.Optional[float] = number(
         None, "direction from start, degrees anticlockwise from +x (with length)",
         ge=-360.0, le=360.0)
     length: typing.Optional[float] = number(None, "length from start, m (with angle)", gt=0.0)
-    side: str = text("auto", "side of the wall the water is on, looking from start to end: "
-                     "'left', 'right', or 'auto' (towards the middle of the water)",
-                     choices=("auto", "left", "right"))
+    x: typing.Optional[tuple] = interval(
+        None, "3D: [x_min, x_max] of the wall, m; with y and z: a rectangle where one of the "
+        "three is flat ([a, a]), a box where none is", optional=True, flat=True)
+    y: typing.Optional[tuple] = interval(None, "3D: [y_min, y_max] of the wall, m",
+                                         optional=True, flat=True)
+    z: typing.Optional[tuple] = interval(None, "3D: [z_min, z_max] of the wall, m",
+                                         optional=True, flat=True)
+    open: tuple = choices((), "3D box: faces left out (a tank open at the top: [top]; a box "
+                          "standing on the floor: [bottom])", allowed=BOX_FACES)
+    side: str = text("auto", "side of the wall the water is on: 2D, looking from start to "
+                     "end, 'left' or 'right'; a 3D rectangle, 'positive' or 'negative' along "
+                     "the axis it is flat in; a 3D box, 'inside' (a tank) or 'outside' (an "
+                     "obstacle); 'auto': towards the middle of the water",
+                     choices=("auto", "left", "right", "positive", "negative", "inside",
+                              "outside"))
     motion: str = text("", "name of an entry of 'motions' that moves this wall; empty = fixed")
     name: str = text("", "label for messages and output")
 
@@ -119,10 +137,13 @@ class WallConfig:
 class MotionConfig:
     kind: str = text(dataclasses.MISSING, "'constant' (velocity for a duration, then rest) or "
                      "'sine' (amplitude sin(2 pi frequency t))", choices=("constant", "sine"))
-    velocity: tuple = point((0.0, 0.0), "constant: the velocity [u, v], m/s")
+    velocity: typing.Optional[tuple] = point(
+        None, "constant: the velocity [u, v] (3D: [u, v, w]), m/s; default 0", optional=True)
     start: float = number(0.0, "constant: when the motion starts, s", ge=0.0)
     duration: float = number(1e30, "constant: how long it lasts, s", gt=0.0)
-    amplitude: tuple = point((0.0, 0.0), "sine: velocity amplitude [A_u, A_v], m/s")
+    amplitude: typing.Optional[tuple] = point(
+        None, "sine: velocity amplitude [A_u, A_v] (3D: [A_u, A_v, A_w]), m/s; default 0",
+        optional=True)
     frequency: float = number(1.0, "sine: frequency f, Hz", gt=0.0)
     ramp: float = number(0.0, "sine: the amplitude grows linearly over this time; constant: "
                          "the velocity does (a smooth start instead of an impulsive one), "
@@ -133,6 +154,9 @@ class MotionConfig:
 class FluidBlockConfig:
     x: tuple = interval(doc="[x_min, x_max] of the water block, m")
     y: tuple = interval(doc="[y_min, y_max] of the water block, m")
+    z: typing.Optional[tuple] = interval(
+        None, "[z_min, z_max] of the water block, m: a case whose blocks have z is 3D "
+        "(gravity along -z)", optional=True)
     hump_height: float = number(0.0, "height of a half-sine hump on the block's top, m", ge=0.0)
     hump_x: typing.Optional[tuple] = interval(None, "[start, end] of the hump, m", optional=True)
     name: str = text("", "label for messages")
@@ -144,7 +168,10 @@ class DomainConfig:
         None, "[x_min, x_max], m; fluid leaving it is removed; default: walls and water plus 2h",
         optional=True)
     y: typing.Optional[tuple] = interval(
-        None, "[y_min, y_max], m; default: from 2h below the lowest wall, open above",
+        None, "[y_min, y_max], m; default: 2D, from 2h below the lowest wall, open above; "
+        "3D, walls and water plus 2h", optional=True)
+    z: typing.Optional[tuple] = interval(
+        None, "3D: [z_min, z_max], m; default: from 2h below the lowest wall, open above",
         optional=True)
 
 
@@ -198,7 +225,8 @@ class GuardConfig:
 @dataclass(frozen=True)
 class PressureProbeConfig:
     name: str = text(dataclasses.MISSING, "probe name (its dataset in /probes)")
-    at: tuple = point(doc="where, [x, y] m; on a wall, the pressure a sensor there reads")
+    at: tuple = point(doc="where, [x, y] (3D: [x, y, z]) m; on a wall, the pressure a "
+                      "sensor there reads")
     motion: str = text("", "name of an entry of 'motions' the probe rides with (at is then "
                        "where it starts); empty = fixed")
 
@@ -207,6 +235,8 @@ class PressureProbeConfig:
 class ElevationProbeConfig:
     name: str = text(dataclasses.MISSING, "probe name (its dataset in /probes)")
     x: float = number(dataclasses.MISSING, "where the free-surface height is measured, m")
+    y: typing.Optional[float] = number(None, "3D: and at this y, m (the height is measured "
+                                       "on the vertical line through [x, y])")
     motion: str = text("", "name of an entry of 'motions' the probe rides with (x is then "
                        "where it starts); empty = fixed")
 
@@ -235,6 +265,11 @@ class CaseConfig:
     guard: GuardConfig = section(GuardConfig)
     probes: ProbesConfig = section(ProbesConfig, "pressure and surface probes sampled during "
                                    "the run")
+
+    @property
+    def dim(self) -> int:
+        """D: 3 when the water blocks have z ranges, else 2."""
+        return 3 if self.fluid and self.fluid[0].z is not None else 2
 
 
 def describe_schema() -> str:

@@ -2,8 +2,9 @@
 
 ``RUN.xdmf`` beside ``RUN.h5`` describes a temporal collection of point
 clouds, one per complete snapshot: the particles as a Polyvertex topology,
-their positions as XY geometry, and every field of the snapshot as a point
-attribute (vectors as 2-component vectors, the rest as scalars; the restart
+their positions as XY (2D) or XYZ (3D) geometry, and every field of the
+snapshot as a point attribute (vectors as 2- or 3-component vectors, the rest
+as scalars; the restart
 data are left out). Fixed walls written once (``/fixed``) are a grid of
 their own beside the temporal collection. The data
 stay in the HDF5 file: the XDMF text only points to its datasets, by the file
@@ -24,6 +25,8 @@ import numpy as np
 _NUMBER = {"f": "Float", "i": "Int", "u": "UInt"}
 #: not listed as attributes: the geometry itself, and the restart data
 SKIP = ("position", "build_position", "step_rates")
+#: XDMF's geometry type for points of D coordinates
+_GEOMETRY = {2: "XY", 3: "XYZ"}
 
 
 def _item(h5_name: str, path: str, shape, dtype) -> str:
@@ -61,7 +64,7 @@ def _grid(h5_name: str, label: str, group: str, fields: dict, time=None) -> str:
     if time is not None:
         lines.append(f'      <Time Value="{time!r}"/>')
     lines += [f'      <Topology TopologyType="Polyvertex" NumberOfElements="{n}"/>',
-              '      <Geometry GeometryType="XY">',
+              f'      <Geometry GeometryType="{_GEOMETRY[fields["position"][0][1]]}">',
               f'        {_item(h5_name, f"{group}/position", *fields["position"])}',
               '      </Geometry>']
     for field in sorted(fields):

@@ -10,55 +10,66 @@ import numpy as np
 from . import jit
 from .eos import elastic_energy
 
-#: the entries of :func:`fluid_budget`'s vector: mass (kg), momentum x and y
-#: (kg m/s), kinetic, gravitational potential and elastic energy (J)
-FLUID_MASS, MOMENTUM_X, MOMENTUM_Y, KINETIC, POTENTIAL, ELASTIC = range(6)
-WIDTH = 6
+#: the entries of :func:`fluid_budget`'s vector: mass (kg), kinetic,
+#: gravitational potential and elastic energy (J), then the D components of
+#: the momentum (kg m/s) from MOMENTUM on
+FLUID_MASS, KINETIC, POTENTIAL, ELASTIC, MOMENTUM = range(5)
+
+
+def width(dim: int) -> int:
+    """Entries of :func:`fluid_budget`'s vector in D dimensions."""
+    return MOMENTUM + dim
 
 
 @jit
-def fluid_budget(n_owned, pos, vel, rho, mass, rho0, c0, gamma, gx, gy):
-    """Return the vector (FLUID_MASS, MOMENTUM_X, MOMENTUM_Y, KINETIC, POTENTIAL,
-    ELASTIC) summed over ``[0, n_owned)``; the gravitational potential is
-    -m g . r."""
-    out = np.zeros(WIDTH)
+def fluid_budget(n_owned, pos, vel, rho, mass, rho0, c0, gamma, g):
+    """Return the vector (FLUID_MASS, KINETIC, POTENTIAL, ELASTIC, MOMENTUM...)
+    summed over ``[0, n_owned)``; the gravitational potential is -m g . r
+    (``g`` the gravity vector, D values)."""
+    dim = pos.shape[1]
+    out = np.zeros(MOMENTUM + dim)
     for i in range(n_owned):
         m = mass[i]
-        ux = vel[i, 0]
-        uy = vel[i, 1]
         out[FLUID_MASS] += m
-        out[MOMENTUM_X] += m * ux
-        out[MOMENTUM_Y] += m * uy
-        out[KINETIC] += 0.5 * m * (ux * ux + uy * uy)
-        out[POTENTIAL] -= m * (gx * pos[i, 0] + gy * pos[i, 1])
+        v2 = vel[i, 0] * vel[i, 0]
+        g_dot_r = g[0] * pos[i, 0]
+        for d in range(1, dim):
+            v2 += vel[i, d] * vel[i, d]
+            g_dot_r += g[d] * pos[i, d]
+        for d in range(dim):
+            out[MOMENTUM + d] += m * vel[i, d]
+        out[KINETIC] += 0.5 * m * v2
+        out[POTENTIAL] -= m * g_dot_r
         out[ELASTIC] += m * elastic_energy(rho[i], rho0, c0, gamma)
     return out
 
 
 def fluid_totals(summed) -> dict:
     """The named quantities of a (summed) :func:`fluid_budget` vector:
-    ``fluid_mass``, ``momentum`` (a view of the x and y entries),
+    ``fluid_mass``, ``momentum`` (a view of its D components),
     ``kinetic_energy``, ``potential_energy``, ``elastic_energy``."""
-    return {"fluid_mass": summed[FLUID_MASS], "momentum": summed[MOMENTUM_X:MOMENTUM_Y + 1],
+    return {"fluid_mass": summed[FLUID_MASS], "momentum": summed[MOMENTUM:],
             "kinetic_energy": summed[KINETIC], "potential_energy": summed[POTENTIAL],
             "elastic_energy": summed[ELASTIC]}
 
 
 @jit
-def mark_leaving(n, pos, vel, rho, x0, x1, y0, y1, keep):
+def mark_leaving(n, pos, vel, rho, lo, hi, keep):
     """Set ``keep[i]`` False for each of ``[0, n)`` that leaves the run: outside
-    the box [x0, x1] x [y0, y1], or with a non-finite position, velocity or
-    density (a particle that has blown up, in a run without the guard, would
-    poison its neighbours' sums at the next step). Returns how many leave."""
+    the box from ``lo`` to ``hi`` (D values each), or with a non-finite
+    position, velocity or density (a particle that has blown up, in a run
+    without the guard, would poison its neighbours' sums at the next step).
+    Returns how many leave."""
     k = 0
     for i in range(n):
-        x = pos[i, 0]
-        y = pos[i, 1]
-        u = vel[i, 0]
-        v = vel[i, 1]
         # NaN fails every comparison; x - x == 0 only for finite x
-        inside = x >= x0 and x <= x1 and y >= y0 and y <= y1
-        finite = u - u == 0.0 and v - v == 0.0 and rho[i] - rho[i] == 0.0
+        inside = True
+        finite = rho[i] - rho[i] == 0.0
+        for d in range(pos.shape[1]):
+            x = pos[i, d]
+            u = vel[i, d]
+            inside = inside and x >= lo[d] and x <= hi[d]
+            finite = finite and u - u == 0.0
         keep[i] = inside and finite
         if not keep[i]:
             k += 1

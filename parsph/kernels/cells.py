@@ -1,13 +1,13 @@
 """Cell linked list for fixed-radius neighbour search.
 
-Particles are binned into square cells of side ``cell_size`` (at least the
-search radius), so every neighbour of a particle lies in the 3 x 3 block of
-cells around its own. Cells belong to one lattice anchored at a fixed origin
-for the whole run (the corner of the domain): cell (kx, ky) holds the points
-with floor((x - ox) / cell_size) = kx, floor((y - oy) / cell_size) = ky, on
-every rank alike. A grid covers the cells from (kx0, ky0), nx by ny of them,
-numbered row by row, so the cells kx_lo..kx_hi of one row are one contiguous
-run of ``cell_items``. Inside a cell the particles are ordered by global id:
+Particles are binned into square (cubic, in 3D) cells of side ``cell_size``
+(at least the search radius), so every neighbour of a particle lies in the
+3 x 3 (x 3) block of cells around its own. Cells belong to one lattice
+anchored at a fixed origin for the whole run (the corner of the domain): cell
+(kx, ky[, kz]) holds the points with floor((x - ox) / cell_size) = kx, and so
+on along each axis, on every rank alike. A grid covers the cells from ``lo``,
+``shape`` of them per axis, numbered x fastest, then y, then z, so the cells
+kx_lo..kx_hi of one row are one contiguous run of ``cell_items``. Inside a cell the particles are ordered by global id:
 the order in which neighbours are visited then depends only on where the
 particles are, not on where they sit in the arrays or on which rank.
 """
@@ -26,33 +26,47 @@ def cell_index(coord, origin, inv_cell):
 
 
 @jit
-def grid_shape(pos, n, ox, oy, inv_cell):
-    """First lattice cell and cell counts ``(kx0, ky0, nx, ny)`` covering ``pos[:n]``."""
+def grid_shape(pos, n, origin, inv_cell, lo, shape):
+    """First lattice cell ``lo`` and cell counts ``shape`` per axis (arrays of D,
+    written) covering ``pos[:n]``; ``origin`` the lattice's (D values)."""
+    dim = pos.shape[1]
     if n == 0:
-        return 0, 0, 1, 1
-    kx0 = kx1 = cell_index(pos[0, 0], ox, inv_cell)
-    ky0 = ky1 = cell_index(pos[0, 1], oy, inv_cell)
-    for i in range(1, n):
-        kx = cell_index(pos[i, 0], ox, inv_cell)
-        ky = cell_index(pos[i, 1], oy, inv_cell)
-        kx0 = min(kx0, kx)
-        kx1 = max(kx1, kx)
-        ky0 = min(ky0, ky)
-        ky1 = max(ky1, ky)
-    return kx0, ky0, kx1 - kx0 + 1, ky1 - ky0 + 1
+        lo[:] = 0
+        shape[:] = 1
+        return
+    for d in range(dim):
+        k0 = k1 = cell_index(pos[0, d], origin[d], inv_cell)
+        for i in range(1, n):
+            k = cell_index(pos[i, d], origin[d], inv_cell)
+            k0 = min(k0, k)
+            k1 = max(k1, k)
+        lo[d] = k0
+        shape[d] = k1 - k0 + 1
 
 
 @jit
-def build_cells(pos, n, ids, ox, oy, inv_cell, kx0, ky0, nx, ny):
-    """Counting sort of ``pos[:n]`` into the grid; returns ``(cell_start, cell_items)``,
+def cell_number(pos, i, origin, inv_cell, lo, shape):
+    """The grid cell that holds point ``pos[i]`` (clipped to the grid), numbered
+    x fastest, then y, then z: ``(cz ny + cy) nx + cx``."""
+    c = 0
+    for d in range(pos.shape[1] - 1, -1, -1):
+        k = min(max(cell_index(pos[i, d], origin[d], inv_cell) - lo[d], 0), shape[d] - 1)
+        c = c * shape[d] + k
+    return c
+
+
+@jit
+def build_cells(pos, n, ids, origin, inv_cell, lo, shape):
+    """Counting sort of ``pos[:n]`` into the grid (``lo``, ``shape``: per axis,
+    as :func:`grid_shape` gives them); returns ``(cell_start, cell_items)``,
     items ascending by ``ids`` inside each cell."""
-    ncell = nx * ny
+    ncell = 1
+    for d in range(pos.shape[1]):
+        ncell *= shape[d]
     cell_of = np.empty(n, dtype=np.int64)
     counts = np.zeros(ncell + 1, dtype=np.int64)
     for i in range(n):
-        cx = min(max(cell_index(pos[i, 0], ox, inv_cell) - kx0, 0), nx - 1)
-        cy = min(max(cell_index(pos[i, 1], oy, inv_cell) - ky0, 0), ny - 1)
-        c = cy * nx + cx
+        c = cell_number(pos, i, origin, inv_cell, lo, shape)
         cell_of[i] = c
         counts[c + 1] += 1
     for c in range(ncell):
@@ -95,23 +109,28 @@ def block_span(c, ncells):
 @jit
 def neighbours_bruteforce(pos_a, n_a, pos_b, n_b, radius):
     """Reference O(N^2) search: pairs (i < n_a, j < n_b) with |r_i - r_j| < radius,
-    as an (M, 2) array in lexicographic order. Kept to test the fast search against."""
+    as an (M, 2) array in lexicographic order, in any D. Kept to test the fast
+    search against."""
     r2max = radius * radius
     count = 0
     for i in range(n_a):
         for j in range(n_b):
-            dx = pos_a[i, 0] - pos_b[j, 0]
-            dy = pos_a[i, 1] - pos_b[j, 1]
-            if dx * dx + dy * dy < r2max:
+            if _distance2(pos_a, i, pos_b, j) < r2max:
                 count += 1
     out = np.empty((count, 2), dtype=np.int64)
     k = 0
     for i in range(n_a):
         for j in range(n_b):
-            dx = pos_a[i, 0] - pos_b[j, 0]
-            dy = pos_a[i, 1] - pos_b[j, 1]
-            if dx * dx + dy * dy < r2max:
+            if _distance2(pos_a, i, pos_b, j) < r2max:
                 out[k, 0] = i
                 out[k, 1] = j
                 k += 1
     return out
+
+
+@jit
+def _distance2(pos_a, i, pos_b, j):
+    r2 = 0.0
+    for d in range(pos_a.shape[1]):
+        r2 += (pos_a[i, d] - pos_b[j, d]) ** 2
+    return r2

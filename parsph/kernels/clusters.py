@@ -8,7 +8,7 @@ links it to the largest group).
 import numpy as np
 
 from . import jit
-from .cells import cell_range
+from .cells import _distance2, cell_range
 
 
 @jit
@@ -24,32 +24,34 @@ def cluster_labels(pos, n, grid, radius):
     """Label of each particle's group (the smallest index in the group); ``grid``
     (:class:`parsph.kernels.records.Grid`) bins ``pos[:n]``."""
     cell_start, cell_items = grid.start, grid.items
-    ox, oy, inv_cell = grid.ox, grid.oy, grid.inv_cell
-    kx0, ky0, nx, ny = grid.kx0, grid.ky0, grid.nx, grid.ny
+    origin, inv_cell, lo, shape = grid.origin, grid.inv_cell, grid.lo, grid.shape
+    dim = pos.shape[1]
+    nx = shape[0]
+    ny = shape[1]
     parent = np.arange(n)
     r2max = radius * radius
     for i in range(n):
-        xi = pos[i, 0]
-        yi = pos[i, 1]
-        xlo, xhi = cell_range(xi, ox, inv_cell, kx0, nx)
-        ylo, yhi = cell_range(yi, oy, inv_cell, ky0, ny)
-        for cy in range(ylo, yhi):
-            for cx in range(xlo, xhi):
-                c = cy * nx + cx
-                for a in range(cell_start[c], cell_start[c + 1]):
-                    j = cell_items[a]
-                    if j <= i:
-                        continue
-                    dx = xi - pos[j, 0]
-                    dy = yi - pos[j, 1]
-                    if dx * dx + dy * dy < r2max:
-                        ri = _root(parent, i)
-                        rj = _root(parent, j)
-                        if ri != rj:
-                            if ri < rj:
-                                parent[rj] = ri
-                            else:
-                                parent[ri] = rj
+        xlo, xhi = cell_range(pos[i, 0], origin[0], inv_cell, lo[0], nx)
+        ylo, yhi = cell_range(pos[i, 1], origin[1], inv_cell, lo[1], ny)
+        zlo, zhi = (cell_range(pos[i, dim - 1], origin[dim - 1], inv_cell, lo[dim - 1],
+                                       shape[dim - 1]) if dim == 3
+                    else (0, 1))
+        for cz in range(zlo, zhi):
+            for cy in range(ylo, yhi):
+                for cx in range(xlo, xhi):
+                    c = (cz * ny + cy) * nx + cx
+                    for a in range(cell_start[c], cell_start[c + 1]):
+                        j = cell_items[a]
+                        if j <= i:
+                            continue
+                        if _distance2(pos, i, pos, j) < r2max:
+                            ri = _root(parent, i)
+                            rj = _root(parent, j)
+                            if ri != rj:
+                                if ri < rj:
+                                    parent[rj] = ri
+                                else:
+                                    parent[ri] = rj
     labels = np.empty(n, dtype=np.int64)
     for i in range(n):
         labels[i] = _root(parent, i)

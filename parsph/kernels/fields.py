@@ -14,15 +14,17 @@ def shepard_average(n, pos, values, volume, count, table, h, kernel, out):
         <f>_i = sum_j V_j W_ij f_j / sum_j V_j W_ij    (j = i and its listed neighbours)
 
     ``volume`` = m / rho; ``table[i, :count[i]]`` lists the neighbours."""
-    w_self = kernel_value(0.0, h, kernel)
+    dim = pos.shape[1]
+    w_self = kernel_value(0.0, h, kernel, dim)
     for i in prange(n):
         num = volume[i] * w_self * values[i]
         den = volume[i] * w_self
         for k in range(count[i]):
             j = table[i, k]
-            dx = pos[i, 0] - pos[j, 0]
-            dy = pos[i, 1] - pos[j, 1]
-            w = volume[j] * kernel_value(math.sqrt(dx * dx + dy * dy), h, kernel)
+            r2 = 0.0
+            for d in range(dim):
+                r2 += (pos[i, d] - pos[j, d]) ** 2
+            w = volume[j] * kernel_value(math.sqrt(r2), h, kernel, dim)
             num += w * values[j]
             den += w
         out[i] = num / den

@@ -24,7 +24,93 @@ from .cells import block_span, cell_index
 BLOCK = 64
 
 
-@jit_parallel
+def _list_builder(dim):
+    """:func:`build_lists` compiled for D = ``dim`` (a closure constant, as for
+    :func:`parsph.kernels.pairs._pair_loop`: the z work exists only in 3D)."""
+
+    @jit_parallel
+    def build_lists_in_d(pos_q, n_q, ids_q, pos_s, ids_s, grid, radius, skip_same_id, count,
+                         table):
+        r2max = radius * radius
+        width = table.shape[1]
+        not_same = not skip_same_id
+        cell_start, cell_items = grid.start, grid.items
+        inv_cell = grid.inv_cell
+        ox, oy = grid.origin[0], grid.origin[1]
+        kx0, ky0 = grid.lo[0], grid.lo[1]
+        nx, ny = grid.shape[0], grid.shape[1]
+        oz = grid.origin[dim - 1] if dim == 3 else 0.0
+        kz0 = grid.lo[dim - 1] if dim == 3 else 0
+        nz = grid.shape[dim - 1] if dim == 3 else 1
+        fullest = 0
+        for c in range(nx * ny * nz):
+            fullest = max(fullest, cell_start[c + 1] - cell_start[c])
+        # candidates of any block of 3 x 3 (x 3) cells
+        capacity = (27 if dim == 3 else 9) * fullest
+        n_blocks = (n_q + BLOCK - 1) // BLOCK
+        for b in prange(n_blocks):
+            cand_x = np.empty(capacity)
+            cand_y = np.empty(capacity)
+            cand_z = np.empty(capacity if dim == 3 else 0)
+            cand_j = np.empty(capacity, dtype=np.int64)
+            cand_id = np.empty(capacity, dtype=ids_s.dtype)
+            kept = np.empty(capacity, dtype=np.int64)
+            m = 0
+            block_cx = block_cy = block_cz = 0
+            for i in range(b * BLOCK, min((b + 1) * BLOCK, n_q)):
+                xi = pos_q[i, 0]
+                yi = pos_q[i, 1]
+                zi = pos_q[i, dim - 1] if dim == 3 else 0.0
+                own = ids_q[i]
+                cx = cell_index(xi, ox, inv_cell) - kx0
+                cy = cell_index(yi, oy, inv_cell) - ky0
+                cz = cell_index(zi, oz, inv_cell) - kz0 if dim == 3 else 0
+                if i == b * BLOCK or cx != block_cx or cy != block_cy or cz != block_cz:
+                    block_cx = cx
+                    block_cy = cy
+                    block_cz = cz
+                    xlo, xhi = block_span(cx, nx)
+                    ylo, yhi = block_span(cy, ny)
+                    zlo, zhi = block_span(cz, nz) if dim == 3 else (0, 1)
+                    if xlo >= xhi:
+                        # the query is left or right of the grid: its row span below would
+                        # index outside this row (or outside the array)
+                        ylo = yhi
+                    m = 0
+                    for plane in range(zlo, zhi):
+                        for row in range(plane * ny + ylo, plane * ny + yhi):
+                            for a in range(cell_start[row * nx + xlo], cell_start[row * nx + xhi]):
+                                j = cell_items[a]
+                                cand_x[m] = pos_s[j, 0]
+                                cand_y[m] = pos_s[j, 1]
+                                if dim == 3:
+                                    cand_z[m] = pos_s[j, 2]
+                                cand_j[m] = j
+                                cand_id[m] = ids_s[j]
+                                m += 1
+                for a in range(m):
+                    dx = xi - cand_x[a]
+                    dy = yi - cand_y[a]
+                    r2 = dx * dx + dy * dy
+                    if dim == 3:
+                        dz = zi - cand_z[a]
+                        r2 += dz * dz
+                    kept[a] = (r2 < r2max) & ((cand_id[a] != own) | not_same)
+                k = 0
+                for a in range(m):
+                    # every candidate written into the next free slot, the slot
+                    # taken only if it is kept (no branch on a coin toss)
+                    if k < width:
+                        table[i, k] = cand_j[a]
+                    k += kept[a]
+                count[i] = k
+
+    return build_lists_in_d
+
+
+_LIST_BUILDERS = {dim: _list_builder(dim) for dim in (2, 3)}
+
+
 def build_lists(pos_q, n_q, ids_q, pos_s, ids_s, grid, radius, skip_same_id, count, table):
     """Fill ``count[:n_q]`` and ``table[:n_q]`` with the sources (indices into
     ``pos_s``, binned in ``grid``, a :class:`parsph.kernels.records.Grid`)
@@ -33,8 +119,9 @@ def build_lists(pos_q, n_q, ids_q, pos_s, ids_s, grid, radius, skip_same_id, cou
     where it exceeds the table's width the row was cut, and the caller must
     build again with a wider table.
 
-    The candidates of a query are the sources of the 3 x 3 block of cells
-    around its cell, row by row. Queries in the same cell share them, and a
+    The candidates of a query are the sources of the 3 x 3 (x 3) block of
+    cells around its cell, row by row (plane by plane); D is the length of
+    ``grid.origin``. Queries in the same cell share them, and a
     rebuild puts the owned fluid in cell order, so consecutive queries mostly
     do: the candidates are copied once per run of such queries into
     contiguous buffers, each query's distance tests run over those in one
@@ -42,61 +129,8 @@ def build_lists(pos_q, n_q, ids_q, pos_s, ids_s, grid, radius, skip_same_id, cou
     second pass writes the kept ones. Sloshing tank at dx = 2.5 mm, 24 000
     particles, one core: 2.5 ms against 6.2 ms reading the candidates from
     the cells for every query; the same rows."""
-    r2max = radius * radius
-    width = table.shape[1]
-    not_same = not skip_same_id
-    cell_start, cell_items = grid.start, grid.items
-    ox, oy, inv_cell = grid.ox, grid.oy, grid.inv_cell
-    kx0, ky0, nx, ny = grid.kx0, grid.ky0, grid.nx, grid.ny
-    fullest = 0
-    for c in range(nx * ny):
-        fullest = max(fullest, cell_start[c + 1] - cell_start[c])
-    capacity = 9 * fullest   # candidates of any block of 3 x 3 cells
-    n_blocks = (n_q + BLOCK - 1) // BLOCK
-    for b in prange(n_blocks):
-        cand_x = np.empty(capacity)
-        cand_y = np.empty(capacity)
-        cand_j = np.empty(capacity, dtype=np.int64)
-        cand_id = np.empty(capacity, dtype=ids_s.dtype)
-        kept = np.empty(capacity, dtype=np.int64)
-        m = 0
-        block_cx = block_cy = 0
-        for i in range(b * BLOCK, min((b + 1) * BLOCK, n_q)):
-            xi = pos_q[i, 0]
-            yi = pos_q[i, 1]
-            own = ids_q[i]
-            cx = cell_index(xi, ox, inv_cell) - kx0
-            cy = cell_index(yi, oy, inv_cell) - ky0
-            if i == b * BLOCK or cx != block_cx or cy != block_cy:
-                block_cx = cx
-                block_cy = cy
-                xlo, xhi = block_span(cx, nx)
-                ylo, yhi = block_span(cy, ny)
-                if xlo >= xhi:
-                    # the query is left or right of the grid: its row span below would
-                    # index outside this row (or outside the array)
-                    ylo = yhi
-                m = 0
-                for row in range(ylo, yhi):
-                    for a in range(cell_start[row * nx + xlo], cell_start[row * nx + xhi]):
-                        j = cell_items[a]
-                        cand_x[m] = pos_s[j, 0]
-                        cand_y[m] = pos_s[j, 1]
-                        cand_j[m] = j
-                        cand_id[m] = ids_s[j]
-                        m += 1
-            for a in range(m):
-                dx = xi - cand_x[a]
-                dy = yi - cand_y[a]
-                kept[a] = (dx * dx + dy * dy < r2max) & ((cand_id[a] != own) | not_same)
-            k = 0
-            for a in range(m):
-                # every candidate written into the next free slot, the slot
-                # taken only if it is kept (no branch on a coin toss)
-                if k < width:
-                    table[i, k] = cand_j[a]
-                k += kept[a]
-            count[i] = k
+    _LIST_BUILDERS[len(grid.origin)](pos_q, n_q, ids_q, pos_s, ids_s, grid, radius, skip_same_id,
+                                     count, table)
 
 
 #: the entries of :func:`displacement_measures`' ``out``
@@ -105,29 +139,36 @@ MEASURES_WIDTH = 4
 
 
 @jit
-def displacement_measures(pos, pos_ref, vel, n, shift_x, shift_y, frame_vx, frame_vy, out):
+def displacement_measures(pos, pos_ref, vel, n, shift, frame_v, out):
     """Raise ``out`` to the largest, over i < n, of: [DISPLACED] the squared
     displacement of ``pos[i]`` from ``pos_ref[i]``, [SPEED] the squared speed
     ``vel[i]``, and [FRAME_DISPLACED], [FRAME_SPEED] the same relative to a frame
-    that moved by ``shift`` and moves at ``frame_v`` (with both 0, equal to the
-    first two bit for bit)."""
+    that moved by ``shift`` and moves at ``frame_v`` (D values each; with both 0,
+    equal to the first two bit for bit)."""
     d0 = out[0]
     v0 = out[1]
     d1 = out[2]
     v1 = out[3]
+    dim = pos.shape[1]
     for i in range(n):
-        dx = pos[i, 0] - pos_ref[i, 0]
-        dy = pos[i, 1] - pos_ref[i, 1]
-        d0 = max(d0, dx * dx + dy * dy)
-        ux = vel[i, 0]
-        uy = vel[i, 1]
-        v0 = max(v0, ux * ux + uy * uy)
-        dx -= shift_x
-        dy -= shift_y
-        d1 = max(d1, dx * dx + dy * dy)
-        ux -= frame_vx
-        uy -= frame_vy
-        v1 = max(v1, ux * ux + uy * uy)
+        moved2 = 0.0
+        speed2 = 0.0
+        frame_moved2 = 0.0
+        frame_speed2 = 0.0
+        # sums of squares from 0: 0 + a = a exactly, so in 2D dx^2 + dy^2 as before
+        for d in range(dim):
+            dx = pos[i, d] - pos_ref[i, d]
+            u = vel[i, d]
+            moved2 += dx * dx
+            speed2 += u * u
+            dx -= shift[d]
+            u -= frame_v[d]
+            frame_moved2 += dx * dx
+            frame_speed2 += u * u
+        d0 = max(d0, moved2)
+        v0 = max(v0, speed2)
+        d1 = max(d1, frame_moved2)
+        v1 = max(v1, frame_speed2)
     out[0] = d0
     out[1] = v0
     out[2] = d1

@@ -34,8 +34,11 @@ with the wall rows packed in the same layout (:mod:`parsph.kernels.state`).
 (a wall cannot pull water; dummy walls).
 
 Each iteration writes only its own particle i < n_owned; neighbours (owned or
-halo copies) are read only. Two-dimensional (the kernel normalisation, and x,
-y only).
+halo copies) are read only.
+
+Two or three dimensions: D is the length of the gravity vector ``flow.g``;
+each D has its own compiled loop (:func:`_pair_loop`), with the z terms in
+only for D = 3. The kernel's normalisation for D is in ``kern.grad_norm``.
 """
 
 import math
@@ -44,7 +47,7 @@ import numpy as np
 
 from . import jit_simd, prange
 from .smoothing import gradient_factor
-from .state import MASS, P_RHO2, RHO, SOUND, VX, VY, X, Y
+from .state import MASS, P_RHO2, RHO, SOUND, VX, VY, VZ, X, Y, Z
 
 FLUID_PAIRS = 0
 WALL_PAIRS = 1
@@ -52,11 +55,153 @@ WALL_PAIRS = 1
 
 #: particles per block of the parallel loop (each block has its own scratch)
 BLOCK = 64
-#: columns of the scratch rows: one neighbour's values relative to i
-_DX, _DY, _DVX, _DVY, _MJ, _RHOJ, _PJ, _CJ = range(8)
+#: columns of the scratch rows: one neighbour's values relative to i (z last, in 3D only)
+_DX, _DY, _DVX, _DVY, _MJ, _RHOJ, _PJ, _CJ, _DZ, _DVZ = range(10)
 
 
-@jit_simd
+def _pair_loop(dim):
+    """:func:`pair_rates` compiled for D = ``dim``: numba takes a closure's
+    variables as constants, so the z terms are compiled in only for D = 3 and
+    the 2D loop is, instruction for instruction, what it was before z existed
+    (a D read from the arguments left branches in that changed the 2D sums'
+    last bits under the loop's fast-math licence)."""
+
+    @jit_simd
+    def pair_rates_in_d(n_owned, own, other, count, table, kern, visc, flow, how, out):
+        drho_dt = out.drho_dt
+        acc = out.acc
+        mu_max = out.mu_max
+        no_tension = how.no_tension
+        h = kern.h
+        eta2 = kern.eta2
+        inv_h = kern.inv_h
+        grad_norm = kern.grad_norm
+        kind = kern.kind
+        adding = how.mode == WALL_PAIRS
+        diffusion = 0.0 if adding else flow.diffusion
+        hydro = flow.hydro
+        gx = flow.g[0]
+        gy = flow.g[1]
+        gz = flow.g[dim - 1] if dim == 3 else 0.0
+        alpha = visc.alpha
+        beta = visc.beta
+        with_viscosity = visc.on
+        nu = visc.wall_nu if adding else visc.nu
+        laminar = nu > 0.0
+        width = max(table.shape[1], 1)
+        # particles in blocks, each with its own scratch (one allocation per block)
+        n_blocks = (n_owned + BLOCK - 1) // BLOCK
+        for b in prange(n_blocks):
+            s = np.empty((8 + 2 * (dim - 2), width))
+            for i in range(b * BLOCK, min((b + 1) * BLOCK, n_owned)):
+                if adding and count[i] == 0:
+                    continue
+                xi = own[i, X]
+                yi = own[i, Y]
+                uxi = own[i, VX]
+                uyi = own[i, VY]
+                zi = own[i, Z] if dim == 3 else 0.0
+                uzi = own[i, VZ] if dim == 3 else 0.0
+                rhoi = own[i, RHO]
+                pi_term = own[i, P_RHO2]
+                if no_tension:
+                    pi_term = max(pi_term, 0.0)
+                ci = own[i, SOUND]
+                # every listed neighbour, the skin's pairs too: beyond 2h the kernel
+                # gradient f is exactly 0 and so is every term they add; keeping
+                # only those within 2h made each copy wait on the last one's test
+                k = count[i]
+                for a in range(k):
+                    j = table[i, a]
+                    s[_DX, a] = xi - other[j, X]
+                    s[_DY, a] = yi - other[j, Y]
+                    s[_DVX, a] = uxi - other[j, VX]
+                    s[_DVY, a] = uyi - other[j, VY]
+                    if dim == 3:
+                        s[_DZ, a] = zi - other[j, Z]
+                        s[_DVZ, a] = uzi - other[j, VZ]
+                    s[_MJ, a] = other[j, MASS]
+                    s[_RHOJ, a] = other[j, RHO]
+                    s[_PJ, a] = other[j, P_RHO2]
+                    s[_CJ, a] = other[j, SOUND]
+                sum_rho = 0.0
+                sum_diff = 0.0
+                ax = 0.0
+                ay = 0.0
+                az = 0.0
+                nu_i = nu / rhoi
+                for a in range(k):
+                    dx = s[_DX, a]
+                    dy = s[_DY, a]
+                    dz = s[_DZ, a] if dim == 3 else 0.0
+                    r2 = dx * dx + dy * dy
+                    if dim == 3:
+                        r2 += dz * dz
+                    r = math.sqrt(r2)
+                    # grad_i W_ij = f r_ij (f = 0 from q = 2 on: the skin adds nothing)
+                    f = gradient_factor(r, inv_h, grad_norm, kind)
+                    # within the support (2h), for the mu filter below
+                    t = max(2.0 - r * inv_h, 0.0)
+                    vdotr = s[_DVX, a] * dx + s[_DVY, a] * dy
+                    if dim == 3:
+                        vdotr += s[_DVZ, a] * dz
+                    mj = s[_MJ, a]
+                    rhoj = s[_RHOJ, a]
+                    sum_rho += mj * f * vdotr
+                    if diffusion > 0.0:
+                        # (r_j - r_i) . grad_i W_ij / r^2 = -f
+                        g_dot_r = gx * dx + gy * dy
+                        if dim == 3:
+                            g_dot_r += gz * dz
+                        excess = rhoj - rhoi + hydro * g_dot_r
+                        sum_diff -= excess * f * mj / rhoj
+                    mu = h * vdotr / (r2 + eta2)
+                    coef = pi_term + s[_PJ, a]
+                    if with_viscosity:
+                        m_neg = min(mu, 0.0)   # only approaching pairs are damped
+                        coef += (-alpha * (ci + s[_CJ, a]) * m_neg
+                                 + 2.0 * beta * m_neg * m_neg) / (rhoi + rhoj)
+                    coef *= mj * f
+                    ax -= coef * dx
+                    ay -= coef * dy
+                    if dim == 3:
+                        az -= coef * dz
+                    if laminar:
+                        # nu (rho_i + rho_j) / (rho_i rho_j) = nu / rho_j + nu / rho_i; a
+                        # dry dummy wall particle has m_j = rho_j = 0 (the floor keeps 0 / 0 out)
+                        lam = mj * f * r2 / (r2 + eta2) * (nu_i + nu / max(rhoj, 1e-6 * rhoi))
+                        ax += lam * s[_DVX, a]
+                        ay += lam * s[_DVY, a]
+                        if dim == 3:
+                            az += lam * s[_DVZ, a]
+                    # |mu| kept for the maximum below: a max in this loop would stop
+                    # the compiler from vectorising it
+                    s[_DX, a] = abs(mu) if t > 0.0 else 0.0
+                mu_i = 0.0
+                for a in range(k):
+                    mu_i = max(mu_i, s[_DX, a])
+                if adding:
+                    drho_dt[i] += sum_rho
+                    acc[i, 0] += ax
+                    acc[i, 1] += ay
+                    if dim == 3:
+                        acc[i, 2] += az
+                    mu_max[i] = max(mu_max[i], mu_i)
+                else:
+                    drho_dt[i] = sum_rho + diffusion * sum_diff
+                    acc[i, 0] = ax + gx
+                    acc[i, 1] = ay + gy
+                    if dim == 3:
+                        acc[i, 2] = az + gz
+                    mu_max[i] = mu_i
+
+    return pair_rates_in_d
+
+
+#: the pair loop per D, compiled (or loaded from the cache) at first use
+_PAIR_LOOPS = {dim: _pair_loop(dim) for dim in (2, 3)}
+
+
 def pair_rates(n_owned, own, other, count, table, kern, visc, flow, how, out):
     """Continuity and momentum rates of ``own[0, n_owned)`` from the listed rows
     of ``other`` (``count, table``: :mod:`parsph.kernels.neighbours`) into ``out``
@@ -79,106 +224,4 @@ def pair_rates(n_owned, own, other, count, table, kern, visc, flow, how, out):
     faster than keeping only those within 2h, though the loop then takes a
     third more terms (sloshing tank at dx = 2.5 mm, one core).
     """
-    drho_dt = out.drho_dt
-    acc = out.acc
-    mu_max = out.mu_max
-    no_tension = how.no_tension
-    h = kern.h
-    eta2 = kern.eta2
-    inv_h = kern.inv_h
-    grad_norm = kern.grad_norm
-    kind = kern.kind
-    adding = how.mode == WALL_PAIRS
-    diffusion = 0.0 if adding else flow.diffusion
-    hydro = flow.hydro
-    gx = flow.gx
-    gy = flow.gy
-    alpha = visc.alpha
-    beta = visc.beta
-    with_viscosity = visc.on
-    nu = visc.wall_nu if adding else visc.nu
-    laminar = nu > 0.0
-    width = max(table.shape[1], 1)
-    # particles in blocks, each with its own scratch (one allocation per block)
-    n_blocks = (n_owned + BLOCK - 1) // BLOCK
-    for b in prange(n_blocks):
-        s = np.empty((8, width))
-        for i in range(b * BLOCK, min((b + 1) * BLOCK, n_owned)):
-            if adding and count[i] == 0:
-                continue
-            xi = own[i, X]
-            yi = own[i, Y]
-            uxi = own[i, VX]
-            uyi = own[i, VY]
-            rhoi = own[i, RHO]
-            pi_term = own[i, P_RHO2]
-            if no_tension:
-                pi_term = max(pi_term, 0.0)
-            ci = own[i, SOUND]
-            # every listed neighbour, the skin's pairs too: beyond 2h the kernel
-            # gradient f is exactly 0 and so is every term they add; keeping
-            # only those within 2h made each copy wait on the last one's test
-            k = count[i]
-            for a in range(k):
-                j = table[i, a]
-                s[_DX, a] = xi - other[j, X]
-                s[_DY, a] = yi - other[j, Y]
-                s[_DVX, a] = uxi - other[j, VX]
-                s[_DVY, a] = uyi - other[j, VY]
-                s[_MJ, a] = other[j, MASS]
-                s[_RHOJ, a] = other[j, RHO]
-                s[_PJ, a] = other[j, P_RHO2]
-                s[_CJ, a] = other[j, SOUND]
-            sum_rho = 0.0
-            sum_diff = 0.0
-            ax = 0.0
-            ay = 0.0
-            nu_i = nu / rhoi
-            for a in range(k):
-                dx = s[_DX, a]
-                dy = s[_DY, a]
-                r2 = dx * dx + dy * dy
-                r = math.sqrt(r2)
-                # grad_i W_ij = f r_ij (f = 0 from q = 2 on: the skin adds nothing)
-                f = gradient_factor(r, inv_h, grad_norm, kind)
-                # within the support (2h), for the mu filter below
-                t = max(2.0 - r * inv_h, 0.0)
-                vdotr = s[_DVX, a] * dx + s[_DVY, a] * dy
-                mj = s[_MJ, a]
-                rhoj = s[_RHOJ, a]
-                sum_rho += mj * f * vdotr
-                if diffusion > 0.0:
-                    # (r_j - r_i) . grad_i W_ij / r^2 = -f
-                    excess = rhoj - rhoi + hydro * (gx * dx + gy * dy)
-                    sum_diff -= excess * f * mj / rhoj
-                mu = h * vdotr / (r2 + eta2)
-                coef = pi_term + s[_PJ, a]
-                if with_viscosity:
-                    m_neg = min(mu, 0.0)   # only approaching pairs are damped
-                    coef += (-alpha * (ci + s[_CJ, a]) * m_neg
-                             + 2.0 * beta * m_neg * m_neg) / (rhoi + rhoj)
-                coef *= mj * f
-                ax -= coef * dx
-                ay -= coef * dy
-                if laminar:
-                    # nu (rho_i + rho_j) / (rho_i rho_j) = nu / rho_j + nu / rho_i; a
-                    # dry dummy wall particle has m_j = rho_j = 0 (the floor keeps 0 / 0 out)
-                    lam = mj * f * r2 / (r2 + eta2) * (nu_i + nu / max(rhoj, 1e-6 * rhoi))
-                    ax += lam * s[_DVX, a]
-                    ay += lam * s[_DVY, a]
-                # |mu| kept for the maximum below: a max in this loop would stop
-                # the compiler from vectorising it
-                s[_DX, a] = abs(mu) if t > 0.0 else 0.0
-            mu_i = 0.0
-            for a in range(k):
-                mu_i = max(mu_i, s[_DX, a])
-            if adding:
-                drho_dt[i] += sum_rho
-                acc[i, 0] += ax
-                acc[i, 1] += ay
-                mu_max[i] = max(mu_max[i], mu_i)
-            else:
-                drho_dt[i] = sum_rho + diffusion * sum_diff
-                acc[i, 0] = ax + gx
-                acc[i, 1] = ay + gy
-                mu_max[i] = mu_i
+    _PAIR_LOOPS[len(flow.g)](n_owned, own, other, count, table, kern, visc, flow, how, out)

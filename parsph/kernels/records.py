@@ -30,14 +30,16 @@ Tait = namedtuple("Tait", "rho0 c0 gamma b")
 #: between fluid and wall particles (``wall_nu``: 0 for free slip); 0 = off.
 Viscosity = namedtuple("Viscosity", "alpha beta on nu wall_nu")
 
-#: Body force (gx, gy) and the delta-SPH diffusion: ``diffusion`` = 2 delta h c0
+#: Body force ``g`` (a tuple of D components: its length tells the pair loops
+#: the dimension) and the delta-SPH diffusion: ``diffusion`` = 2 delta h c0
 #: (0 = off), ``hydro`` = rho0 / c0^2 (the linearised hydrostatic density).
-Flow = namedtuple("Flow", "gx gy diffusion hydro")
+Flow = namedtuple("Flow", "g diffusion hydro")
 
 #: A cell list (:mod:`parsph.kernels.cells`): ``start``, ``items`` (arrays), the
-#: lattice origin ``ox, oy``, ``inv_cell`` = 1 / cell size, and the block of
-#: cells it covers, from (kx0, ky0), nx by ny.
-Grid = namedtuple("Grid", "start items ox oy inv_cell kx0 ky0 nx ny")
+#: lattice ``origin`` (a tuple of D: its length tells the kernels D),
+#: ``inv_cell`` = 1 / cell size, and the block of cells it covers, from the
+#: cell ``lo``, ``shape`` cells along each axis (tuples of D).
+Grid = namedtuple("Grid", "start items origin inv_cell lo shape")
 
 #: The seed paper's Lennard-Jones wall force: D, cut-off r0, exponents p1 > p2.
 LennardJones = namedtuple("LennardJones", "strength r0 p1 p2")

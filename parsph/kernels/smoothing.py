@@ -96,7 +96,7 @@ def gradient_factor(r, inv_h, grad_norm, kernel=CUBIC_SPLINE):
 
 
 @jit
-def kernel_values(r, h, kernel, out):
-    """W(r_k, h) for every distance of ``r`` into ``out`` (2D)."""
+def kernel_values(r, h, kernel, dim, out):
+    """W(r_k, h) in ``dim`` dimensions for every distance of ``r`` into ``out``."""
     for k in range(r.shape[0]):
-        out[k] = kernel_value(r[k], h, kernel)
+        out[k] = kernel_value(r[k], h, kernel, dim)

@@ -8,7 +8,9 @@ For every state variable phi (density, velocity, position) with rate F:
     final      phi^(n+1)   = 2 phi^(n+1/2) - phi^n = phi^n + dt F(phi^(n+1/2))
 
 which is second order in time. The stage sequencing lives in
-``parsph.integrate``; these kernels only update owned particles.
+``parsph.integrate``; these kernels only update owned particles, in any D
+(the positions' second dimension): each component is updated alone, so the
+loop over them changes no bit.
 """
 
 import math
@@ -20,11 +22,11 @@ from .state import SOUND
 @jit_parallel
 def predict(n_owned, half_dt, pos0, vel0, rho_start, acc, drho_dt, pos, vel, rho):
     """Half step from the state at t^n (``pos0, vel0, rho_start``) with the rates at t^n."""
+    dim = pos.shape[1]
     for i in prange(n_owned):
-        pos[i, 0] = pos0[i, 0] + half_dt * vel0[i, 0]
-        pos[i, 1] = pos0[i, 1] + half_dt * vel0[i, 1]
-        vel[i, 0] = vel0[i, 0] + half_dt * acc[i, 0]
-        vel[i, 1] = vel0[i, 1] + half_dt * acc[i, 1]
+        for d in range(dim):
+            pos[i, d] = pos0[i, d] + half_dt * vel0[i, d]
+            vel[i, d] = vel0[i, d] + half_dt * acc[i, d]
         rho[i] = rho_start[i] + half_dt * drho_dt[i]
 
 
@@ -33,13 +35,12 @@ def correct(n_owned, dt, pos0, vel0, rho_start, acc, drho_dt, pos, vel, rho):
     """Full step from t^n with the rates at the half step:
     v^(n+1) = v^n + dt a^(n+1/2), r^(n+1) = r^n + dt (v^n + dt/2 a^(n+1/2))."""
     half_dt = 0.5 * dt
+    dim = pos.shape[1]
     for i in prange(n_owned):
-        vhx = vel0[i, 0] + half_dt * acc[i, 0]
-        vhy = vel0[i, 1] + half_dt * acc[i, 1]
-        pos[i, 0] = pos0[i, 0] + dt * vhx
-        pos[i, 1] = pos0[i, 1] + dt * vhy
-        vel[i, 0] = vel0[i, 0] + dt * acc[i, 0]
-        vel[i, 1] = vel0[i, 1] + dt * acc[i, 1]
+        for d in range(dim):
+            v_half = vel0[i, d] + half_dt * acc[i, d]
+            pos[i, d] = pos0[i, d] + dt * v_half
+            vel[i, d] = vel0[i, d] + dt * acc[i, d]
         rho[i] = rho_start[i] + dt * drho_dt[i]
 
 
@@ -55,7 +56,9 @@ def stable_dt(n_owned, h, acc, state, mu_max, cfl, force_factor):
         if dt_cv < dt:
             dt = dt_cv
             which = i
-        a2 = acc[i, 0] * acc[i, 0] + acc[i, 1] * acc[i, 1]
+        a2 = acc[i, 0] * acc[i, 0]
+        for d in range(1, acc.shape[1]):
+            a2 += acc[i, d] * acc[i, d]
         if a2 > 0.0:
             dt_f = force_factor * math.sqrt(h / math.sqrt(a2))
             if dt_f < dt:
@@ -85,9 +88,15 @@ def trapezoid_density(n, half_dt, rho_start, rate_start, rate_end, floor, rho):
 
 # ---------------------------------------------------------------- kick-drift-kick
 #: Columns of the rates a kick-drift-kick step carries from one step to the next
-#: (one row per owned fluid particle; they travel with the particle).
-RATE_AX, RATE_AY, RATE_DRHO, RATE_MU, RATE_SOUND = range(5)
-RATES_WIDTH = 5
+#: (one row per owned fluid particle; they travel with the particle): the
+#: acceleration's D components first, then these, counted from D.
+RATE_DRHO, RATE_MU, RATE_SOUND = range(3)
+RATES_FIXED = 3
+
+
+def rates_width(dim: int) -> int:
+    """Doubles a particle carries in D dimensions."""
+    return dim + RATES_FIXED
 
 
 @jit_parallel
@@ -99,14 +108,13 @@ def kick_drift(n_owned, dt, pos0, vel0, rho_start, rates, pos, vel, rho):
     and the velocity and density at which the rates at t^(n+1) are evaluated,
     predicted as v^n + dt a^n and rho^n + dt (d rho/dt)^n."""
     half_dt = 0.5 * dt
+    dim = pos.shape[1]
     for i in prange(n_owned):
-        ax = rates[i, RATE_AX]
-        ay = rates[i, RATE_AY]
-        pos[i, 0] = pos0[i, 0] + dt * (vel0[i, 0] + half_dt * ax)
-        pos[i, 1] = pos0[i, 1] + dt * (vel0[i, 1] + half_dt * ay)
-        vel[i, 0] = vel0[i, 0] + dt * ax
-        vel[i, 1] = vel0[i, 1] + dt * ay
-        rho[i] = rho_start[i] + dt * rates[i, RATE_DRHO]
+        for d in range(dim):
+            a = rates[i, d]
+            pos[i, d] = pos0[i, d] + dt * (vel0[i, d] + half_dt * a)
+            vel[i, d] = vel0[i, d] + dt * a
+        rho[i] = rho_start[i] + dt * rates[i, dim + RATE_DRHO]
 
 
 @jit_parallel
@@ -115,31 +123,34 @@ def kick(n_owned, dt, vel0, rho_start, rates, acc, drho_dt, vel, rho):
     (the trapezoidal rule); ``rates`` holds those at t^n, ``acc`` and
     ``drho_dt`` those just evaluated."""
     half_dt = 0.5 * dt
+    dim = vel.shape[1]
     for i in prange(n_owned):
-        vel[i, 0] = vel0[i, 0] + half_dt * (rates[i, RATE_AX] + acc[i, 0])
-        vel[i, 1] = vel0[i, 1] + half_dt * (rates[i, RATE_AY] + acc[i, 1])
-        rho[i] = rho_start[i] + half_dt * (rates[i, RATE_DRHO] + drho_dt[i])
+        for d in range(dim):
+            vel[i, d] = vel0[i, d] + half_dt * (rates[i, d] + acc[i, d])
+        rho[i] = rho_start[i] + half_dt * (rates[i, dim + RATE_DRHO] + drho_dt[i])
 
 
 @jit_parallel
 def keep_rates(n_owned, acc, drho_dt, mu_max, state, rates):
     """The evaluator's rates (and the sound speed and viscous rate the stable
     step needs) into the rows the particles carry to the next step."""
+    dim = acc.shape[1]
     for i in prange(n_owned):
-        rates[i, RATE_AX] = acc[i, 0]
-        rates[i, RATE_AY] = acc[i, 1]
-        rates[i, RATE_DRHO] = drho_dt[i]
-        rates[i, RATE_MU] = mu_max[i]
-        rates[i, RATE_SOUND] = state[i, SOUND]
+        for d in range(dim):
+            rates[i, d] = acc[i, d]
+        rates[i, dim + RATE_DRHO] = drho_dt[i]
+        rates[i, dim + RATE_MU] = mu_max[i]
+        rates[i, dim + RATE_SOUND] = state[i, SOUND]
 
 
 @jit_parallel
 def take_rates(n_owned, rates, acc, drho_dt, mu_max, state):
     """The carried rows back into the evaluator's arrays (after the particles
     were reordered or migrated), so that the stable step reads them there."""
+    dim = acc.shape[1]
     for i in prange(n_owned):
-        acc[i, 0] = rates[i, RATE_AX]
-        acc[i, 1] = rates[i, RATE_AY]
-        drho_dt[i] = rates[i, RATE_DRHO]
-        mu_max[i] = rates[i, RATE_MU]
-        state[i, SOUND] = rates[i, RATE_SOUND]
+        for d in range(dim):
+            acc[i, d] = rates[i, d]
+        drho_dt[i] = rates[i, dim + RATE_DRHO]
+        mu_max[i] = rates[i, dim + RATE_MU]
+        state[i, SOUND] = rates[i, dim + RATE_SOUND]

@@ -49,7 +49,7 @@ import math
 from ...kernels import jit, jit_parallel, prange
 from ...kernels.eos import power
 from ...kernels.smoothing import kernel_value
-from ...kernels.state import MASS, P_RHO2, RHO, SOUND, X, Y
+from ...kernels.state import MASS, P_RHO2, RHO, SOUND, X, Y, Z
 
 
 @jit_parallel
@@ -74,41 +74,59 @@ def wall_state(n_walls, walls, fluid, count, table, kern, eos, flow, dummy):
     radius2 = kern.support * kern.support
     h = kern.h
     kind = kern.kind
-    gx = flow.gx
-    gy = flow.gy
-    g = math.sqrt(gx * gx + gy * gy)
+    dim = len(flow.g)   # known when compiled (see parsph.kernels.pairs)
+    gx = flow.g[0]
+    gy = flow.g[1]
+    gz = flow.g[dim - 1] if dim == 3 else 0.0
+    g2 = gx * gx + gy * gy
+    if dim == 3:
+        g2 += gz * gz
+    g = math.sqrt(g2)
     upx = -gx / g if g > 0.0 else 0.0
     upy = -gy / g if g > 0.0 else 0.0
+    upz = -gz / g if g > 0.0 else 0.0
     wet_tolerance = dummy.wet_tolerance
     for w in prange(n_walls):
         xw = rows[w, X]
         yw = rows[w, Y]
+        zw = rows[w, Z] if dim == 3 else 0.0
         rows[w, SOUND] = eos.c0
         is_wet = g == 0.0 or faces_down[w]
         sum_w = 0.0
         sum_p = 0.0
         sum_rx = 0.0
         sum_ry = 0.0
+        sum_rz = 0.0
         for a in range(count[w]):
             f = table[w, a]
             dx = xw - fluid_rows[f, X]
             dy = yw - fluid_rows[f, Y]
+            dz = zw - fluid_rows[f, Z] if dim == 3 else 0.0
             r2 = dx * dx + dy * dy
+            if dim == 3:
+                r2 += dz * dz
             if r2 >= radius2:
                 continue
-            wgt = kernel_value(math.sqrt(r2), h, kind)
+            wgt = kernel_value(math.sqrt(r2), h, kind, dim)
             sum_w += wgt
             sum_p += fluid_pressure[f] * wgt
             rho_f = fluid_rows[f, RHO]
             sum_rx += rho_f * dx * wgt
             sum_ry += rho_f * dy * wgt
+            rise = dx * upx + dy * upy
+            if dim == 3:
+                sum_rz += rho_f * dz * wgt
+                rise += dz * upz
             # (r_f - r_w) . up >= -tolerance: this neighbour is not below the wall particle
-            if -(dx * upx + dy * upy) >= -wet_tolerance:
+            if -rise >= -wet_tolerance:
                 is_wet = True
         wet[w] = is_wet
         p = 0.0
         if sum_w > 0.0:
-            p = (sum_p + (gx - wall_acc[w, 0]) * sum_rx + (gy - wall_acc[w, 1]) * sum_ry) / sum_w
+            carried = sum_p + (gx - wall_acc[w, 0]) * sum_rx + (gy - wall_acc[w, 1]) * sum_ry
+            if dim == 3:
+                carried += (gz - wall_acc[w, 2]) * sum_rz
+            p = carried / sum_w
         wall_p[w] = max(p, 0.0)
     spread_wetness(n_walls, inner, wet)
     set_wall_density(n_walls, rows, eos, dummy, wet, wall_p)

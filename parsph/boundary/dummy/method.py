@@ -15,7 +15,7 @@ import numpy as np
 from ...geometry import inner_neighbours
 from ...kernels.pairs import WALL_PAIRS, pair_rates
 from ...kernels.records import DummyWall, DummyWallSide, FluidSide, PairMode
-from ...kernels.state import POSITION, RHO, VELOCITY
+from ...kernels.state import RHO, position_columns, velocity_columns
 from ..base import LayeredWalls
 from . import kernels
 from .info import INFO
@@ -38,7 +38,7 @@ class DummyWalls(LayeredWalls):
 
     def __init__(self, par, walls, skin, origin):
         super().__init__(par, walls, skin, origin)
-        self.constants = DummyWall(par.wall_spacing ** 2, 0.75 * par.wall_spacing)
+        self.constants = DummyWall(par.wall_spacing ** par.dim, 0.75 * par.wall_spacing)
         self.wall_p = np.zeros(0)
         self.faces_down = np.zeros(0, dtype=np.bool_)
         self.inner = np.zeros(0, dtype=np.int64)
@@ -54,14 +54,15 @@ class DummyWalls(LayeredWalls):
             self.wet = np.zeros(n_walls, dtype=np.bool_)
         if self.walls.layout != self.walls_layout:   # fixed walls: only when slabs move
             # normals point into the water; a wall facing down is a ceiling
-            self.faces_down = self.walls.normal[:, 1] < -0.5
+            # (against the last axis, gravity's)
+            self.faces_down = self.walls.normal[:, -1] < -0.5
             self.inner = local_entries(self.walls.ids, self.walls.inner)
             self.walls_layout = self.walls.layout
 
     def add_rates(self, fluid, ev) -> None:
         walls, rows = self.walls, self.wall_state
-        rows[:, POSITION] = walls.pos
-        rows[:, VELOCITY] = walls.vel
+        rows[:, position_columns(walls.dim)] = walls.pos
+        rows[:, velocity_columns(walls.dim)] = walls.vel
         near = self.walls_to_fluid
         side = DummyWallSide(rows, walls.acc, self.faces_down, self.inner, self.wet, self.wall_p)
         kernels.wall_state(len(walls), side, FluidSide(ev.state, ev.pressure), near.count,

@@ -23,7 +23,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from ...geometry import hydrostatic_density
+from ...geometry import horizontal, hydrostatic_density
 from ...kernels import budgets, eos
 from ...kernels.pairs import WALL_PAIRS, pair_rates
 from ...kernels.records import PairMode, Rates
@@ -42,9 +42,10 @@ class DynamicWalls(LayeredWalls):
     def initial_wall_density(cls, pos, par, surface) -> np.ndarray:
         if len(pos) == 0:
             return np.zeros(0)
-        top = surface(pos[:, 0])
+        top = surface(horizontal(pos))
         # walls above the water, or with no water over them, start at rest density
-        top = np.where(np.isfinite(top), np.maximum(top, pos[:, 1]), pos[:, 1])
+        height = pos[:, -1]
+        top = np.where(np.isfinite(top), np.maximum(top, height), height)
         return hydrostatic_density(pos, top, par)
 
     def __init__(self, par, walls, skin, origin):
@@ -52,7 +53,7 @@ class DynamicWalls(LayeredWalls):
         self.eos = par.tait()
         self.wall_p = np.zeros(0)
         self.drho_dt = np.zeros(0)
-        self.scratch_acc = np.zeros((0, 2))
+        self.scratch_acc = np.zeros((0, par.dim))
         self.scratch_mu = np.zeros(0)
 
     def resize(self, n_walls: int) -> None:
@@ -60,7 +61,7 @@ class DynamicWalls(LayeredWalls):
         if len(self.drho_dt) != n_walls:
             self.wall_p = np.zeros(n_walls)
             self.drho_dt = np.zeros(n_walls)
-            self.scratch_acc = np.zeros((n_walls, 2))
+            self.scratch_acc = np.zeros((n_walls, self.par.dim))
             self.scratch_mu = np.zeros(n_walls)
 
     def add_rates(self, fluid, ev) -> None:

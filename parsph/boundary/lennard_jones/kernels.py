@@ -28,26 +28,36 @@ def wall_forces(n_owned, pos, wall_pos, count, table, lj, acc):
     to ``acc[:n_owned]``. Writes owned fluid entries only."""
     strength, r0, p1, p2 = lj.strength, lj.r0, lj.p1, lj.p2
     r02 = r0 * r0
+    three = pos.shape[1] == 3
     for i in prange(n_owned):
         if count[i] == 0:
             continue
         xi = pos[i, 0]
         yi = pos[i, 1]
+        zi = pos[i, 2] if three else 0.0
         fx = 0.0
         fy = 0.0
+        fz = 0.0
         for a in range(count[i]):
             b = table[i, a]
             dx = xi - wall_pos[b, 0]
             dy = yi - wall_pos[b, 1]
             r2 = dx * dx + dy * dy
+            dz = 0.0
+            if three:
+                dz = zi - wall_pos[b, 2]
+                r2 += dz * dz
             if r2 >= r02 or r2 == 0.0:
                 continue
             s = r0 / math.sqrt(r2)
             f = strength * (power(s, p1) - power(s, p2)) / r2
             fx += f * dx
             fy += f * dy
+            fz += f * dz
         acc[i, 0] += fx
         acc[i, 1] += fy
+        if three:
+            acc[i, 2] += fz
 
 
 @jit
@@ -61,9 +71,9 @@ def wall_potential(n_owned, pos, wall_pos, count, table, lj):
         u = 0.0
         for a in range(count[i]):
             b = table[i, a]
-            dx = pos[i, 0] - wall_pos[b, 0]
-            dy = pos[i, 1] - wall_pos[b, 1]
-            r2 = dx * dx + dy * dy
+            r2 = (pos[i, 0] - wall_pos[b, 0]) ** 2
+            for d in range(1, pos.shape[1]):
+                r2 += (pos[i, d] - wall_pos[b, d]) ** 2
             if r2 >= r02 or r2 == 0.0:
                 continue
             s = r0 / math.sqrt(r2)

@@ -1,0 +1,330 @@
+"""Three dimensions with the same code: the 3D neighbour search against brute
+force, the pair sums against hydrostatics, 3D case files and their refusals,
+box walls without gaps or doubles, still water in a 3D tank, and a 3D dam
+break with an obstacle the same bit for bit on 1, 2 and 3 ranks and after a
+restart on another number of ranks, read back through ParaView's XDMF reader."""
+
+import os
+import shutil
+
+import h5py
+import numpy as np
+import pytest
+
+from conftest import CASES, run_cli
+from lattice import lattice, lattice_rates
+from parsph import launch
+from parsph.config import CaseError, load_case, parse_case
+from parsph.geometry import wall_lines
+from parsph.io import read_probes, read_snapshot, read_times, snapshot_names
+from parsph.kernels import records
+from parsph.kernels.cells import neighbours_bruteforce
+from parsph.kernels.eos import density_from_pressure
+from parsph.kernels.smoothing import CUBIC_SPLINE, SUPPORT, WENDLAND_C2
+from parsph.neighbour_lists import VerletList
+from parsph.particles import ParticleSet
+from parsph.scene import build_scene
+
+needs_mpirun = pytest.mark.skipif(shutil.which("mpirun") is None, reason="no mpirun")
+
+#: a dam break in a narrow tank with a box standing on its floor: every kind of
+#: 3D wall (a box tank open at the top, a box obstacle), long enough for 3 slabs
+TINY = """
+name: tiny_dam_break_3d
+time: {end: 0.15, dt: auto, scheme: SCHEME}
+particles: {dx: 0.025, h_factor: 1.5, kernel: wendland_c2}
+physics: {alpha: 0.01, density_diffusion: 0.1}
+boundary: {method: METHOD}
+walls:
+  - {name: tank, x: [0.0, 1.2], y: [0.0, 0.2], z: [0.0, 0.4], open: [top]}
+  - {name: block, x: [0.3, 0.4], y: [0.05, 0.15], z: [0.0, 0.1], open: [bottom]}
+fluid:
+  - {name: column, x: [0.6, 1.2], y: [0.0, 0.2], z: [0.0, 0.25]}
+output: {interval: 0.05}
+probes:
+  pressure: [{name: P1, at: [1.1, 0.1, 0.05]}]
+  elevation: [{name: H1, x: 0.2, y: 0.1}]
+"""
+
+
+def tiny(tmp_path, method="dynamic", scheme="kick_drift_kick"):
+    path = tmp_path / f"tiny_{method}_{scheme}.yaml"
+    path.write_text(TINY.replace("METHOD", method).replace("SCHEME", scheme))
+    return path
+
+
+def run_ranks(ranks, *args, timeout=600):
+    r = launch.run(["-m", "parsph", *map(str, args)], ranks=ranks, timeout=timeout,
+                   env=dict(os.environ, NUMBA_NUM_THREADS="1"))
+    assert r.returncode is not None, "timed out"
+    return r
+
+
+def same_states(a_path, b_path, at_least=2):
+    """Every snapshot time both files hold: the same particle states, as bytes."""
+    times = dict(zip(read_times(b_path), snapshot_names(b_path)))
+    pairs = [(n, times[t]) for t, n in zip(read_times(a_path), snapshot_names(a_path))
+             if t in times]
+    assert len(pairs) >= at_least
+    for a_name, b_name in pairs:
+        a, b = read_snapshot(a_path, a_name), read_snapshot(b_path, b_name)
+        for key in ("id", "position", "velocity", "density", "pressure", "kind"):
+            assert a[key].tobytes() == b[key].tobytes(), f"{a_name}/{key}"
+
+
+# ------------------------------------------------------------------ kernels
+@pytest.mark.parametrize("skin,cross", [(0.0, False), (0.004, False), (0.0, True)])
+def test_neighbour_lists_match_brute_force_in_3d(skin, cross):
+    rng = np.random.default_rng(7)
+    radius = 0.03
+    pos = rng.uniform(0.0, 0.2, size=(1500, 3))
+    ids = rng.permutation(1500).astype(np.int64)
+    a = ParticleSet(pos, np.zeros_like(pos), np.ones(1500), np.ones(1500), ids,
+                    np.zeros(1500, dtype=np.int8))
+    b = a
+    if cross:
+        other = rng.uniform(-0.02, 0.22, size=(700, 3))
+        b = ParticleSet(other, np.zeros_like(other), np.ones(700), np.ones(700),
+                        np.arange(700, dtype=np.int64) + 5000, np.ones(700, dtype=np.int8))
+    vl = VerletList(radius, skin, not cross, (-0.05, -0.05, -0.05), radius)
+    vl.build(a, b)
+    pairs = neighbours_bruteforce(a.pos, len(a), b.pos, len(b), radius + skin)
+    if not cross:
+        pairs = pairs[pairs[:, 0] != pairs[:, 1]]
+    expected = {i: set() for i in range(len(a))}
+    for i, j in pairs:
+        expected[i].add(j)
+    for i in range(len(a)):
+        row = vl.table[i, :vl.count[i]]
+        assert len(row) == len(set(row.tolist()))
+        assert set(row.tolist()) == expected[i], i
+
+
+@pytest.mark.parametrize("kernel,h_factor,bound", [(WENDLAND_C2, 1.5, 0.005),
+                                                   (CUBIC_SPLINE, 1.3, 0.015)])
+def test_pressure_gradient_balances_gravity_in_a_3d_lattice(kernel, h_factor, bound):
+    """Water at rest on a cubic lattice with the hydrostatic densities under a
+    level top: away from the lattice's faces the SPH pressure force balances
+    gravity, and the lattice's quadrature error is what is left (0.24% of g with
+    Wendland C2 at h = 1.5 dx, 0.95% with the cubic spline at 1.3 dx, as
+    measured; the bounds are about twice that); the density rate is zero."""
+    rho0, c0, g, n, dx = 1000.0, 20.0, 9.81, 16, 0.01
+    h = h_factor * dx
+    pos = lattice(n, dx, 3)
+    rho = np.array([density_from_pressure(rho0 * g * (n * dx - z), rho0, c0, 7.0)
+                    for z in pos[:, 2]])
+    eos = records.Tait(rho0, c0, 7.0, rho0 * c0 * c0 / 7.0)
+    visc = records.Viscosity(0.0, 0.0, False, 0.0, 0.0)
+    flow = records.Flow((0.0, 0.0, -g), 0.0, rho0 / (c0 * c0))
+    drho, acc = lattice_rates(pos, np.zeros_like(pos), rho, rho * dx ** 3, kernel, h, eos,
+                              visc, flow)
+    edge = SUPPORT * h
+    inner = ((pos > edge) & (pos < n * dx - edge)).all(axis=1)
+    assert inner.sum() > 500
+    assert np.abs(acc[inner, :2]).max() < 1e-10 * g   # nothing sideways, by symmetry
+    assert np.abs(acc[inner, 2]).max() < bound * g
+    assert not drho.any()
+
+
+# ------------------------------------------------------------------ cases
+def test_3d_cases_parse_with_gravity_along_z():
+    for name in ("still_water_3d", "dam_break_3d", "sloshing_3d"):
+        case = load_case(CASES / f"{name}.yaml")
+        assert case.dim == 3
+    scene = build_scene(load_case(CASES / "still_water_3d.yaml", ["particles.dx=0.025"]))
+    assert scene.par.dim == 3 and scene.par.gravity_vector == (0.0, 0.0, -9.81)
+    assert scene.fluid.pos.shape[1] == 3 and scene.walls.pos.shape[1] == 3
+    # 0.5 x 0.25 x 0.25 m of water at 2.5 cm, minus nothing: the walls stand at its faces
+    assert len(scene.fluid) == 20 * 10 * 10
+    assert scene.fluid.mass[0] == pytest.approx(scene.fluid.rho[0] * 0.025 ** 3)
+    lines = wall_lines(load_case(CASES / "dam_break_3d.yaml"))
+    assert len(lines) == 5 + 5   # a tank open at the top, a box on the floor
+    assert "box (top)" in lines.names and "tank (bottom)" in lines.names
+
+
+BASE_3D = {
+    "name": "t", "particles": {"dx": 0.05},
+    "walls": [{"x": [0.0, 1.0], "y": [0.0, 0.5], "z": [0.0, 0.5], "open": ["top"]}],
+    "fluid": [{"x": [0.0, 0.5], "y": [0.0, 0.5], "z": [0.0, 0.3]}],
+}
+
+
+def _case(**changes):
+    import copy
+    data = copy.deepcopy(BASE_3D)
+    for key, value in changes.items():
+        node = data
+        parts = key.split(".")
+        for p in parts[:-1]:
+            node = node[int(p)] if p.isdigit() else node[p]
+        last = parts[-1]
+        if value is None:
+            del node[last]
+        elif last.isdigit():
+            node[int(last)] = value
+        else:
+            node[last] = value
+    return data
+
+
+@pytest.mark.parametrize("changes,words", [
+    ({"walls.0.z": [0.0, 0.0], "walls.0.y": [0.3, 0.3]}, ["walls[0].z", "zero area"]),
+    ({"walls.0.z": None}, ["walls[0].z", "missing"]),
+    ({"walls.0.start": [0.0, 0.0]}, ["walls[0].start", "2D key", "3D"]),
+    ({"walls.0.open": ["roof"]}, ["walls[0].open", "'roof'", "'top'"]),
+    ({"walls.0.side": "left"}, ["walls[0].side", "'inside'"]),
+    ({"walls.0.z": [0.0, 0.0]}, ["walls[0].open", "rectangle"]),
+    ({"walls.0.x": [0.0, 0.02]}, ["walls[0].x", "spacing"]),
+    ({"fluid.0.z": [-0.1, 0.3]}, ["fluid[0]", "outside the walls"]),
+    ({"fluid.0.x": [-0.2, 0.5]}, ["fluid[0]", "outside the walls"]),
+    ({}, None),
+    ({"fluid": [{"x": [0.0, 0.5], "y": [0.0, 0.5], "z": [0.0, 0.3]},
+                {"x": [0.5, 0.9], "y": [0.0, 0.5]}]}, ["fluid[1].z", "missing"]),
+    ({"probes": {"pressure": [{"name": "p", "at": [0.1, 0.1]}]}},
+     ["probes.pressure[0].at", "2 components", "[x, y, z]"]),
+    ({"probes": {"elevation": [{"name": "e", "x": 0.1}]}}, ["probes.elevation[0].y",
+                                                             "missing"]),
+    ({"motions": {"m": {"kind": "sine", "amplitude": [1.0, 0.0]}}},
+     ["motions.m.amplitude", "[x, y, z]"]),
+    ({"fluid.0.hump_height": 0.1, "fluid.0.hump_x": [0.1, 0.2]}, ["hump", "2D only"]),
+    ({"domain": {"z": [0.0, 1.0], "x": [-0.1, 0.4]}}, ["domain.x", "does not contain"]),
+])
+def test_bad_3d_cases_are_refused_naming_the_key(changes, words):
+    if words is None:   # the base itself parses
+        assert parse_case(_case(**changes)).dim == 3
+        return
+    with pytest.raises(CaseError) as err:
+        parse_case(_case(**changes))
+    message = str(err.value)
+    assert "\n" not in message
+    for w in words:
+        assert w in message, message
+
+
+def test_2d_keys_refused_in_3d_and_3d_keys_in_2d(tmp_case):
+    with pytest.raises(CaseError, match=r"fluid\[1\].z: given"):
+        parse_case({"particles": {"dx": 0.05}, "fluid": [
+            {"x": [0, 1], "y": [0, 1]}, {"x": [0, 1], "y": [0, 1], "z": [0, 1]}]})
+    with pytest.raises(CaseError, match=r"walls\[0\].x: a 3D key"):
+        parse_case({"particles": {"dx": 0.05}, "fluid": [{"x": [0, 1], "y": [0, 1]}],
+                    "walls": [{"start": [0, 0], "end": [1, 0], "x": [0, 1]}]})
+    r = run_cli(CASES / "still_water_3d.yaml", "--set", "particles.dx=0.0001", "--check")
+    assert r.returncode == 2 and "memory" in r.stderr and len(r.stderr.splitlines()) == 1
+
+
+@pytest.mark.parametrize("method", ["lennard_jones", "dummy", "dynamic"])
+def test_box_walls_meet_at_edges_and_corners_without_gaps_or_doubles(method):
+    case = load_case(CASES / "still_water_3d.yaml", ["particles.dx=0.025",
+                                                     f"boundary.method={method}"])
+    scene = build_scene(case)
+    walls, s = scene.walls.pos, scene.par.wall_spacing
+    # no two wall particles closer than half a spacing
+    pairs = neighbours_bruteforce(walls, len(walls), walls, len(walls), 0.5 * s)
+    assert (pairs[:, 0] == pairs[:, 1]).all()
+    # every point of the tank's shell (its faces, and for layered walls the layers
+    # behind them, edges and corners included) has a wall particle within the
+    # half-diagonal of a spacing cube (sqrt(3)/2 s), plus rounding
+    depth = 0.0 if method == "lennard_jones" else scene.par.wall["wall_layers"] * s
+    rng = np.random.default_rng(3)
+    lo, hi = np.array([0.0, 0.0, 0.0]), np.array([0.5, 0.25, 0.4])
+    probe = rng.uniform(lo - depth, hi + depth, size=(20000, 3))
+    probe[:, 2] = np.minimum(probe[:, 2], 0.4 - s)   # below the open top's edge
+    outside = ((probe < lo) | (probe > hi)).any(axis=1)
+    on_shell = outside if depth > 0 else np.zeros(len(probe), dtype=bool)
+    if depth == 0.0:   # points on the faces themselves
+        face = rng.integers(0, 5, len(probe))
+        for k, (axis, value) in enumerate([(0, 0.0), (0, 0.5), (1, 0.0), (1, 0.25), (2, 0.0)]):
+            probe[face == k, axis] = value
+        on_shell[:] = True
+    near = neighbours_bruteforce(probe[on_shell], int(on_shell.sum()), walls, len(walls),
+                                 0.866 * s * 1.05)
+    covered = np.zeros(int(on_shell.sum()), dtype=bool)
+    covered[near[:, 0]] = True
+    assert covered.all(), probe[on_shell][~covered][:5]
+
+
+# ------------------------------------------------------------------ runs
+def test_still_water_holds_in_a_3d_tank(tmp_path):
+    """rho0 g (H - z) at the probes within 1% after 0.4 s (the issue's bound), the
+    surface within a tenth of dx, the water at rest."""
+    out = tmp_path / "still.h5"
+    r = run_cli(CASES / "still_water_3d.yaml", "--output", out, "--set", "particles.dx=0.025",
+                "--set", "time.end=0.4")
+    assert r.returncode == 0, r.stderr
+    probes = read_probes(out)
+    late = probes["time"] >= 0.2
+    rho_g = 1000.0 * 9.81
+    for name, depth in (("floor", 0.25), ("middle", 0.125), ("side", 0.2)):
+        value = probes[name][late]
+        assert np.abs(value / (rho_g * depth) - 1.0).max() < 0.01, (name, value.min(),
+                                                                    value.max())
+    assert np.abs(probes["surface"][late] - 0.25).max() < 0.1 * 0.025
+    last = read_snapshot(out, snapshot_names(out)[-1])
+    fluid = last["kind"] == 0
+    assert np.linalg.norm(last["velocity"][fluid], axis=1).max() < 0.02
+
+
+@pytest.mark.parametrize("method,scheme", [("dynamic", "kick_drift_kick"),
+                                           ("dummy", "predictor_corrector"),
+                                           ("lennard_jones", "kick_drift_kick")])
+def test_3d_dam_break_runs_and_moves(tmp_path, method, scheme):
+    out = tmp_path / "db.h5"
+    r = run_cli(tiny(tmp_path, method, scheme), "--output", out)
+    assert r.returncode == 0, r.stderr
+    first, last = (read_snapshot(out, n) for n in (snapshot_names(out)[0],
+                                                   snapshot_names(out)[-1]))
+    fluid = last["kind"] == 0
+    # the column's front runs towards the box: free fall of the front, about
+    # 2 sqrt(g H) t = 0.23 m by t = 0.15 s (Ritter); much less and nothing moved
+    front0 = first["position"][first["kind"] == 0, 0].min()
+    front = last["position"][fluid, 0].min()
+    assert 0.1 < front0 - front < 0.4
+    assert (last["position"][fluid, 2] > -0.01).all()   # nothing under the floor
+    assert np.isfinite(read_probes(out)["P1"]).any()
+
+
+@needs_mpirun
+@pytest.mark.mpi
+@pytest.mark.parametrize("method", ["dynamic", "dummy"])
+def test_3d_dam_break_is_the_same_on_1_2_and_3_ranks(tmp_path, method):
+    case = tiny(tmp_path, method)
+    outs = []
+    for ranks in (1, 2, 3):
+        out = tmp_path / f"n{ranks}.h5"
+        r = run_ranks(ranks, case, "--output", out)
+        assert r.returncode == 0, r.stderr
+        outs.append(out)
+    same_states(outs[0], outs[1], at_least=4)
+    same_states(outs[0], outs[2], at_least=4)
+    p1, p3 = read_probes(outs[0]), read_probes(outs[2])
+    assert all(p1[k].tobytes() == p3[k].tobytes() for k in p1)
+
+
+@needs_mpirun
+@pytest.mark.mpi
+def test_3d_restart_on_another_number_of_ranks_is_bitwise(tmp_path):
+    case = tiny(tmp_path, "dynamic")
+    full, part = tmp_path / "full.h5", tmp_path / "part.h5"
+    r = run_cli(case, "--output", full)
+    assert r.returncode == 0, r.stderr
+    r = run_ranks(1, case, "--output", part, "--set", "time.end=0.05")
+    assert r.returncode == 0, r.stderr
+    r = run_ranks(2, "--restart", part, "--set", "time.end=0.15")
+    assert r.returncode == 0, r.stderr
+    same_states(full, part, at_least=4)
+
+
+def test_3d_output_reads_back_through_the_xdmf_reader(tmp_path):
+    vtk_test = pytest.importorskip("test_xdmf")
+    out = tmp_path / "db.h5"
+    r = run_cli(tiny(tmp_path), "--output", out, "--set", "time.end=0.05")
+    assert r.returncode == 0, r.stderr
+    steps = vtk_test.read_with_vtk(out.with_suffix(".xdmf"))
+    assert sorted(steps) == pytest.approx(read_times(out), abs=0)
+    for name, t in zip(snapshot_names(out), read_times(out)):
+        with h5py.File(out, "r") as f:
+            snap = {k: f["snapshots"][name][k][...] for k in f["snapshots"][name]}
+        got = steps[t]
+        assert np.array_equal(got["points"], snap["position"])   # x, y and z
+        assert np.array_equal(got["velocity"], snap["velocity"])
+        assert np.array_equal(got["pressure"], snap["pressure"])
