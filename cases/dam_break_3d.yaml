@@ -3,11 +3,12 @@
 # 3.22 x 1 x 1 m, open at the top, the water 1.228 m long, 1 m wide and 0.55 m
 # deep against the wall at x = 3.22 m, running against a box 0.161 x 0.403 x
 # 0.161 m standing on the floor. The geometry, the pressure sensors P1-P8 (on
-# the box's front and top faces) and the height gauges H1-H4 (vertical lines on
+# the box's front and top faces), the height gauges H1-H4 (vertical lines on
 # the centreline; H4 in the reservoir) are those of
 # ../shared/reference/spheric_test2_geometry.csv, in its frame (x from the wall
 # opposite the reservoir, y across, z up); the measured heights are in
-# spheric_test2_heights.csv.
+# spheric_test2_heights.csv. The probe F is the force of the water on the
+# box (its components, N).
 #
 #   parsph cases/dam_break_3d.yaml
 #   mpirun -n 2 parsph cases/dam_break_3d.yaml
@@ -17,8 +18,9 @@
 # H1, its impact on the box and the heights at the gauges over 0-6 s.
 # Settings: dynamic walls (as DualSPHysics' DBC, which the side-by-side runs
 # use), Wendland C2 at h = 1.5 dx, density diffusion 0.1, the kick-drift-kick
-# step; c0 = 10 sqrt(2 g 0.55) = 32.9 m/s. The default dx = 4 cm has 11 500
-# fluid particles (DualSPHysics' coarsest run of this case, dp = 4 cm, has 10 850).
+# step; c0 = 10 sqrt(2 g 0.55) = 32.9 m/s. The default dx = 4 cm has 8 430 fluid
+# and 25 800 wall particles (DualSPHysics' run of this case at dp = 4 cm, with
+# the depth rounded up to 0.56 m, has 10 850 and 25 067).
 name: dam_break_3d
 time:
   end: 6.0
@@ -54,5 +56,7 @@ probes:
     - {name: H2, x: 0.992, y: 0.5}
     - {name: H3, x: 1.488, y: 0.5}
     - {name: H4, x: 2.638, y: 0.5}
+  force:
+    - {name: F, wall: box}
 output:
-  interval: 0.05
+  interval: 0.1

@@ -145,9 +145,10 @@ def wall_lines(path, snapshot: dict = None):
         walls = read_attrs(path, "walls")
     except KeyError:
         raise ValueError(f"{path}: no /walls group (written by parsph before 0.2?)") from None
-    starts = np.asarray(walls.get("start", np.zeros((0, 2))), dtype=float).reshape(-1, 2)
-    ends = np.asarray(walls.get("end", np.zeros((0, 2))), dtype=float).reshape(-1, 2)
-    normals = np.asarray(walls.get("normal", np.zeros((0, 2))), dtype=float).reshape(-1, 2)
+    dim = int(read_attrs(path, "parameters").get("dim", 2))
+    starts = np.asarray(walls.get("start", np.zeros((0, dim))), dtype=float).reshape(-1, dim)
+    ends = np.asarray(walls.get("end", np.zeros((0, dim))), dtype=float).reshape(-1, dim)
+    normals = np.asarray(walls.get("normal", np.zeros((0, dim))), dtype=float).reshape(-1, dim)
     names = [str(n) for n in np.atleast_1d(walls.get("name", []))]
     if snapshot is not None:
         starts, ends = walls_at(starts, ends, snapshot)
@@ -159,7 +160,7 @@ def walls_at(starts, ends, snapshot: dict):
     to where they are in ``snapshot`` (its ``wall_shift``, present when walls
     move): for many snapshots of one file without reading its walls again."""
     if "wall_shift" in snapshot:
-        shift = np.asarray(snapshot["wall_shift"]).reshape(-1, 2)
+        shift = np.asarray(snapshot["wall_shift"]).reshape(len(starts), -1)
         starts, ends = starts + shift, ends + shift
     return starts, ends
 

@@ -42,10 +42,15 @@ class WallLines:
     motion: np.ndarray
     motions: tuple
     edges: np.ndarray = None
+    #: per wall, the index of the case's ``walls`` entry it comes from (a 3D
+    #: box gives several); None: wall k is entry k
+    entry: np.ndarray = None
 
     def __post_init__(self):
         if self.edges is None:   # a segment's one edge
             object.__setattr__(self, "edges", (self.ends - self.starts)[:, None, :])
+        if self.entry is None:
+            object.__setattr__(self, "entry", np.arange(len(self.names)))
 
     def __len__(self) -> int:
         return len(self.names)
@@ -60,8 +65,8 @@ class WallLines:
         return bool((self.motion >= 0).any())
 
     def shifts(self, t: float) -> np.ndarray:
-        """Displacement (W, 2) of every wall at time t from where it starts."""
-        out = np.zeros((len(self), 2))
+        """Displacement (W, D) of every wall at time t from where it starts."""
+        out = np.zeros((len(self), self.dim))
         for k, m in enumerate(self.motion):
             if m >= 0:
                 out[k] = self.motions[m].displacement(t)
@@ -82,11 +87,18 @@ class WallLines:
             return (ends - starts)[:, None, :]
         return self.edges
 
-    def meets_other(self, point, index: int, tol: float) -> bool:
-        """True when ``point`` lies within ``tol`` of a wall other than ``index``."""
+    def meets_other(self, point, index: int, tol: float, towards=None) -> bool:
+        """True when ``point`` lies within ``tol`` of a wall other than ``index``;
+        with ``towards`` (a direction), only of a wall whose dry side lies that
+        way (its normal against it): the corner a tank's walls make, where the
+        layers behind one wall continue behind the other, and not the corner of
+        an obstacle, where continuing them would put wall particles in the
+        water."""
         p = np.asarray(point)
         for k in range(len(self)):
             if k == index:
+                continue
+            if towards is not None and np.dot(self.normals[k], towards) > -1e-6:
                 continue
             a = self.starts[k]
             foot = a.copy() if self.dim == 3 else a
@@ -118,7 +130,7 @@ def wall_lines(case: CaseConfig) -> WallLines:
 def _patches_3d(case, centre, motion_names, motions) -> WallLines:
     """3D walls as rectangles: a rectangle wall as it is, a box as its faces
     (those not left open), each face named after its box ("tank (bottom)")."""
-    corners, edge_pairs, normals, names, motion = [], [], [], [], []
+    corners, edge_pairs, normals, names, motion, entry = [], [], [], [], [], []
     for k, w in enumerate(case.walls):
         lo = np.array([w.x[0], w.y[0], w.z[0]], dtype=float)
         hi = np.array([w.x[1], w.y[1], w.z[1]], dtype=float)
@@ -155,11 +167,13 @@ def _patches_3d(case, centre, motion_names, motions) -> WallLines:
             normals.append(normal)
             names.append(name)
             motion.append(motion_names.index(w.motion) if w.motion else -1)
+            entry.append(k)
     starts = np.array(corners, dtype=float).reshape(-1, 3)
     edges = np.array(edge_pairs, dtype=float).reshape(-1, 2, 3)
     return WallLines(starts=starts, ends=starts + edges.sum(axis=1),
                      normals=np.array(normals, dtype=float).reshape(-1, 3), names=tuple(names),
-                     motion=np.array(motion, dtype=np.int64), motions=motions, edges=edges)
+                     motion=np.array(motion, dtype=np.int64), motions=motions, edges=edges,
+                     entry=np.array(entry, dtype=np.int64))
 
 
 def water_surface(case: CaseConfig, x: np.ndarray) -> np.ndarray:
@@ -262,14 +276,15 @@ def line_points(lines: WallLines, k: int, spacing: float):
 def layer_points(lines: WallLines, k: int, spacing: float, layers: int):
     """Layers of particles behind wall ``k``, on the side away from the water,
     at (j + 1/2) spacing from the wall line; continued past an end that meets
-    another wall by the layers' depth, so that the corner is filled."""
+    another wall behind which they continue (a tank's corner) by the layers'
+    depth, so that the corner is filled."""
     if lines.dim == 3:
         return _layer_points_3d(lines, k, spacing, layers)
     a, b = lines.starts[k], lines.ends[k]
-    extend_start = lines.meets_other(a, k, spacing)
-    extend_end = lines.meets_other(b, k, spacing)
     length = np.linalg.norm(b - a)
     tangent = (b - a) / length
+    extend_start = lines.meets_other(a, k, spacing, -tangent)
+    extend_end = lines.meets_other(b, k, spacing, tangent)
     normal = lines.normals[k]
     n_along = max(int(round(length / spacing)), 1)
     step = length / n_along
@@ -290,9 +305,9 @@ def _layer_points_3d(lines: WallLines, k: int, spacing: float, layers: int):
     along = []
     for j in range(2):
         other = e[1 - j]
-        low = lines.meets_other(a + 0.5 * other, k, spacing)
-        high = lines.meets_other(a + e[j] + 0.5 * other, k, spacing)
         length = np.linalg.norm(e[j])
+        low = lines.meets_other(a + 0.5 * other, k, spacing, -e[j])
+        high = lines.meets_other(a + e[j] + 0.5 * other, k, spacing, e[j])
         n_along = max(int(round(length / spacing)), 1)
         step = length / n_along
         along.append((np.arange(-layers * low, n_along + layers * high) + 0.5) * step)

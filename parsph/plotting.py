@@ -200,3 +200,72 @@ def paste_raster(pixels: np.ndarray, raster: np.ndarray, left: int, bottom: int)
     src = np.ascontiguousarray(raster).view(np.uint32)[::-1, :, 0][r0:r1, c0:c1]
     dst = pixels.view(np.uint32)[top + r0:top + r1, left + c0:left + c1, 0]
     np.copyto(dst, src, where=src != 0)
+
+
+# ---------------------------------------------------------------- 3D runs
+def wall_rectangles(path, snap: dict = None) -> list:
+    """The 3D walls of a run's file as closed outlines (5, 3): corner, along the
+    first edge, both, the second edge, back to the corner; moved where the
+    snapshot has them."""
+    from .io import read_attrs
+    walls = read_attrs(path, "walls")
+    starts = np.asarray(walls["start"], dtype=float).reshape(-1, 3)
+    edges = np.asarray(walls["edges"], dtype=float).reshape(-1, 2, 3)
+    if snap is not None and "wall_shift" in snap:
+        starts = starts + np.asarray(snap["wall_shift"]).reshape(-1, 3)
+    return [np.array([a, a + e[0], a + e[0] + e[1], a + e[1], a]) for a, e in zip(starts, edges)]
+
+
+def draw_perspective(ax, path, snap: dict, color: str, vmin: float, vmax: float,
+                     cmap: str = "viridis", max_points: int = 60000):
+    """A perspective view of a 3D snapshot (``ax`` a matplotlib 3D axes): the
+    fluid coloured on the shared scale (every k-th particle beyond
+    ``max_points``), the walls as outlines; returns the fluid's scatter."""
+    fluid = snap["kind"] == Kind.FLUID
+    pos = snap["position"][fluid]
+    values = field_values(snap, color)
+    step = max(1, len(pos) // max_points)
+    sc = ax.scatter(pos[::step, 0], pos[::step, 1], pos[::step, 2], c=values[::step], s=1.0,
+                    cmap=cmap, vmin=vmin, vmax=vmax, lw=0, depthshade=False)
+    outlines = wall_rectangles(path, snap)
+    for r in outlines:
+        ax.plot(r[:, 0], r[:, 1], r[:, 2], color="k", lw=0.6)
+    corners = np.concatenate(outlines + [pos])
+    lo, hi = corners.min(axis=0), corners.max(axis=0)
+    ax.set_xlim(lo[0], hi[0])
+    ax.set_ylim(lo[1], hi[1])
+    ax.set_zlim(lo[2], hi[2])
+    ax.set_box_aspect(hi - lo)
+    ax.set_xlabel("x (m)")
+    ax.set_ylabel("y (m)")
+    ax.set_zlabel("z (m)")
+    ax.view_init(elev=28, azim=-60)
+    ax.locator_params(nbins=4)
+    return sc
+
+
+def draw_slice(ax, path, snap: dict, color: str, vmin: float, vmax: float, y: float,
+               cmap: str = "viridis"):
+    """The particles of a 3D snapshot in the slab [y - dx/2, y + dx/2) (one
+    layer of a lattice, whichever way its rows fall), in x and z: fluid coloured
+    on the shared scale, walls grey; returns the fluid's scatter."""
+    dx = read_attrs(path, "parameters")["dx"]
+    pos = snap["position"]
+    near = (pos[:, 1] >= y - 0.5 * dx) & (pos[:, 1] < y + 0.5 * dx)
+    fluid = (snap["kind"] == Kind.FLUID) & near
+    walls = (snap["kind"] != Kind.FLUID) & near
+    values = field_values(snap, color)[near[snap["kind"] == Kind.FLUID]]
+    shown = pos[near]
+    x0, x1 = shown[:, 0].min() - 2 * dx, shown[:, 0].max() + 2 * dx
+    z0, z1 = shown[:, 2].min() - 2 * dx, shown[:, 2].max() + 2 * dx
+    width_pts = ax.get_window_extent().width * 72.0 / ax.figure.dpi
+    size = max(0.05, (width_pts * dx / max(x1 - x0, 1e-12)) ** 2)
+    ax.scatter(pos[walls, 0], pos[walls, 2], s=size, c=str(WALL_GREY), marker="s", lw=0)
+    sc = ax.scatter(pos[fluid, 0], pos[fluid, 2], s=size, c=values, cmap=cmap, vmin=vmin,
+                    vmax=vmax, lw=0, marker="s")
+    ax.set_xlim(x0, x1)
+    ax.set_ylim(z0, z1)
+    ax.set_aspect("equal")
+    ax.set_xlabel("x (m)")
+    ax.set_ylabel("z (m)")
+    return sc

@@ -29,6 +29,14 @@ so the values are the same on any number of ranks.
   found on a 1/20 dx ladder and refined by bisection; NaN where no fluid is
   within 2h of the line. A lone droplet does not reach 1/2, so spray above
   the surface is not counted.
+- Force on a wall (a named entry of ``walls``; a 3D box with all its faces):
+  the reaction of what the wall's particles do to the fluid in the last
+  evaluation of the rates, F = -sum_i m_i a_i, a_i the acceleration of fluid
+  particle i from that wall's particles alone (pressure and artificial
+  viscosity: the pair sums of dummy and dynamic walls, the Lennard-Jones
+  force), as a vector (N in 3D; N per metre of width in 2D). The particles'
+  shares are summed exactly (``math.fsum``), so the value is the same on any
+  number of ranks. NaN at t = 0, before the first evaluation.
 """
 
 from __future__ import annotations
@@ -47,8 +55,10 @@ class Probes(Hook):
     """The probes of a case (``cfg``: :class:`parsph.config.ProbesConfig`); a hook
     of the time loop that samples at step ends when due."""
 
-    def __init__(self, cfg, par, comm, motions=None):
-        """``motions``: the case's motion objects by name (those probes ride with)."""
+    def __init__(self, cfg, par, comm, motions=None, walls=None):
+        """``motions``: the case's motion objects by name (those probes ride with);
+        ``walls``: per named entry of the case's walls, the indices of its walls
+        (:class:`parsph.geometry.WallLines`; those force probes act on)."""
         self.interval = cfg.interval
         self.points = [(p.name, np.array(p.at, dtype=float)) for p in cfg.pressure]
         #: elevation probes' horizontal coordinates: [x] in 2D, [x, y] in 3D
@@ -63,15 +73,18 @@ class Probes(Hook):
         self.rank = comm.Get_rank()
         self.reach = par.support
         self.times = []
-        self.values = {name: [] for name, _ in self.points + self.columns}
+        self.forces = [(p.name, np.asarray((walls or {})[p.wall], dtype=np.int64))
+                       for p in cfg.force]
+        self.force_walls = {p.name: p.wall for p in cfg.force}
+        self.values = {name: [] for name, _ in self.points + self.columns + self.forces}
         self.next_sample = 0
 
     @property
     def active(self) -> bool:
-        return bool(self.points or self.columns)
+        return bool(self.points or self.columns or self.forces)
 
     def names(self) -> list:
-        return [n for n, _ in self.points] + [n for n, _ in self.columns]
+        return [n for n, _ in self.points + self.columns + self.forces]
 
     def due(self, t: float) -> bool:
         if not self.active:
@@ -97,10 +110,12 @@ class Probes(Hook):
 
     def step_end(self, run, report) -> None:
         if self.due(run.t):
-            self.sample(run.fluid, run.t)
+            self.sample(run.fluid, run.t, run.boundary, run.evaluator)
 
-    def sample(self, fluid, t: float) -> None:
-        """Take one sample of every probe (collective: every rank calls it)."""
+    def sample(self, fluid, t: float, boundary=None, ev=None) -> None:
+        """Take one sample of every probe (collective: every rank calls it); the
+        force probes need the ``boundary`` method and the rate evaluator ``ev``
+        of an evaluation made (NaN without)."""
         n = fluid.n_owned
         pos, rho, mass, ids = fluid.pos[:n], fluid.rho[:n], fluid.mass[:n], fluid.ids[:n]
         points, columns = self.where(t)
@@ -115,11 +130,22 @@ class Probes(Hook):
             p = np.empty(len(near))
             tait_pressure(len(near), np.ascontiguousarray(rho[near]), self.eos, p)
             sent.append((ids[near], pos[near], mass[near] / rho[near], p, rho[near]))
+        for _, lines in self.forces:
+            if boundary is None or ev is None:
+                sent.append(None)
+                continue
+            chosen = np.isin(boundary.walls.wall, lines)
+            share = boundary.wall_share(fluid, ev, chosen)
+            acting = np.flatnonzero(share.any(axis=1))
+            sent.append((ids[acting], -mass[acting, None] * share[acting]))
         gathered = self.comm.gather(sent, root=0)
         if self.rank == 0:
             self.times.append(t)
             for k, name in enumerate(self.names()):
                 parts = [g[k] for g in gathered]
+                if k >= len(self.points) + len(self.columns):
+                    self.values[name].append(self._force(parts))
+                    continue
                 i = np.concatenate([q[0] for q in parts])
                 order = np.argsort(i, kind="stable")
                 xy = np.concatenate([q[1] for q in parts]).reshape(-1, self.par.dim)[order]
@@ -133,6 +159,14 @@ class Probes(Hook):
                 self.values[name].append(value)
         if self.interval > 0.0:
             self.next_sample = next_on_grid(t, self.interval)
+
+    def _force(self, parts) -> np.ndarray:
+        """The sum of the particles' shares of a force, exactly rounded (so in
+        any order, on any number of ranks): (D,)."""
+        if any(q is None for q in parts):
+            return np.full(self.par.dim, math.nan)
+        shares = np.concatenate([q[1] for q in parts]).reshape(-1, self.par.dim)
+        return np.array([math.fsum(shares[:, d]) for d in range(self.par.dim)])
 
     def _weights(self, at, xy):
         r = _distance(xy, at)
@@ -192,6 +226,9 @@ class Probes(Hook):
         out = {name: {"kind": "pressure", "at": at, "unit": "Pa"} for name, at in self.points}
         out.update({name: {"kind": "elevation", **dict(zip("xy", x.tolist())), "unit": "m"}
                     for name, x in self.columns})
+        unit = "N" if self.par.dim == 3 else "N/m"
+        out.update({name: {"kind": "force", "wall": self.force_walls[name], "unit": unit,
+                           "components": "xyz"[:self.par.dim]} for name, _ in self.forces})
         for name, motion in zip(self.names(), self.motion_names):
             if motion:   # where it starts, riding with this motion
                 out[name]["motion"] = motion
@@ -203,8 +240,9 @@ class Probes(Hook):
             keep = tables["time"] <= t
             self.times = list(tables["time"][keep])
             for name in self.values:
-                self.values[name] = list(tables[name][keep]) if name in tables else \
-                    [math.nan] * len(self.times)
+                missing = [np.full(self.par.dim, math.nan) if name in self.force_walls
+                           else math.nan] * len(self.times)
+                self.values[name] = list(tables[name][keep]) if name in tables else missing
         if self.interval > 0.0:
             self.next_sample = next_on_grid(t, self.interval)
 

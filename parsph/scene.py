@@ -251,13 +251,16 @@ def build_walls(lines: WallLines, par: Parameters, method, first_id: int,
         normal = np.concatenate([q for _, q in points])[keep]
         motion = np.concatenate([np.full(len(p), m) for (p, _), m
                                  in zip(points, lines.motion)])[keep]
+        wall = np.concatenate([np.full(len(p), k) for k, (p, _) in enumerate(points)])[keep]
     else:
         pos, normal, motion = np.empty((0, dim)), np.empty((0, dim)), np.empty(0, dtype=int)
+        wall = np.empty(0, dtype=int)
     n = len(pos)
     ids = first_id + np.arange(n, dtype=np.int64)
     kind = np.where(motion >= 0, Kind.MOVING_WALL, Kind.FIXED_WALL).astype(np.int8)
     rho = method.initial_wall_density(pos, par, surface)
-    extra = {"normal": normal, "motion": motion.astype(np.int64), "origin": pos.copy()}
+    extra = {"normal": normal, "motion": motion.astype(np.int64), "origin": pos.copy(),
+             "wall": wall.astype(np.int64)}
     extra.update(method.wall_extras(pos, normal, motion, ids, par))
     return ParticleSet(pos, np.zeros_like(pos), rho, np.full(n, method.wall_mass(par)), ids,
                        kind, extra=extra)

@@ -22,6 +22,8 @@ import math
 import signal
 import time
 
+import numpy as np
+
 from . import config as cfg
 from .checks import StepChecks
 from .config import CaseConfig
@@ -107,7 +109,9 @@ class Simulation:
         self.walls_motion = (WallMotion(walls, self.lines.motions, "acc" in walls.FIELDS)
                              if walls_move else None)
         self.probes = Probes(case.probes, par, self.comm,
-                             dict(zip(case.motions, self.lines.motions)))
+                             dict(zip(case.motions, self.lines.motions)),
+                             {w.name: np.flatnonzero(self.lines.entry == k)
+                              for k, w in enumerate(case.walls) if w.name})
         # fixed walls whose written fields never change go once into /fixed
         self.output = Snapshots(self, fixed_walls_once=not method.wall_fields_vary)
         self.progress = Progress(self.t_end, self.rank == 0 and want_progress(

@@ -185,3 +185,37 @@ def test_a_riding_probe_carries_the_pressure_with_the_walls_acceleration():
     fixed = probes._pressure(at, xy, vol, field(xy), rho, np.zeros(2))
     assert riding == pytest.approx(exact, rel=1e-12)
     assert abs(fixed - exact) > 0.5 * 1000.0 * a[0] * 0.005   # neighbours >= 5 mm away
+
+
+@pytest.mark.parametrize("method,dx,side_bound", [("dummy", 0.02, 0.06), ("dynamic", 0.02, 0.06),
+                                                 ("lennard_jones", 0.02, 0.06),
+                                                 ("dummy", 0.01, 0.03)])
+def test_force_on_the_walls_of_still_water(tmp_path, method, dx, side_bound):
+    """The force probes of a tank at rest against hydrostatics, per metre of
+    width: the floor carries the water's weight rho g H L (within 1%), a side
+    wall rho g H^2 / 2. The side wall reads low by about one spacing's strip at
+    the corner, whose particles belong to the floor: 4-5% at dx = 2 cm (H = 15
+    dx), 2.4% at 1 cm (measured), so the bound halves with dx."""
+    out = tmp_path / "still.h5"
+    r = run_cli(CASES / "still_water.yaml", "--output", out, "--set", f"particles.dx={dx}",
+                "--set", "time.end=0.5", "--set", f"boundary.method={method}", "--set",
+                "probes.force=[{name: Ffloor, wall: floor}, {name: Fright, wall: right wall}]")
+    assert r.returncode == 0, r.stderr
+    probes = read_probes(out)
+    late = probes["time"] > 0.25
+    rho_g, depth, width = 1000.0 * 9.81, 0.3, 1.0
+    floor = probes["Ffloor"][late].mean(axis=0)
+    right = probes["Fright"][late].mean(axis=0)
+    assert floor[1] / (-rho_g * depth * width) == pytest.approx(1.0, abs=0.01)
+    assert abs(floor[0]) < 1e-3 * rho_g * depth * width
+    assert right[0] / (rho_g * depth * depth / 2) == pytest.approx(1.0, abs=side_bound)
+    assert right[0] / (rho_g * depth * depth / 2) < 1.0 + 0.01   # low, not high
+    with h5py.File(out, "r") as f:
+        attrs = dict(f["probes"]["Fright"].attrs)
+    assert attrs["kind"] == "force" and attrs["unit"] == "N/m" and attrs["wall"] == "right wall"
+
+
+def test_force_probe_needs_a_named_wall():
+    from parsph.config import CaseError, load_case
+    with pytest.raises(CaseError, match=r"probes.force\[0\].wall = 'roof'.*'floor'"):
+        load_case(CASES / "still_water.yaml", ["probes.force=[{name: F, wall: roof}]"])

@@ -44,6 +44,7 @@ output: {interval: 0.05}
 probes:
   pressure: [{name: P1, at: [1.1, 0.1, 0.05]}]
   elevation: [{name: H1, x: 0.2, y: 0.1}]
+  force: [{name: F, wall: block}]
 """
 
 
@@ -218,6 +219,14 @@ def test_box_walls_meet_at_edges_and_corners_without_gaps_or_doubles(method):
                                                      f"boundary.method={method}"])
     scene = build_scene(case)
     walls, s = scene.walls.pos, scene.par.wall_spacing
+    if method != "lennard_jones":
+        # an obstacle's layers lie inside it: none of its wall particles in the water
+        box = build_scene(load_case(CASES / "dam_break_3d.yaml", [f"boundary.method={method}"]))
+        lines = wall_lines(load_case(CASES / "dam_break_3d.yaml"))
+        mine = np.isin(box.walls.wall, np.flatnonzero(lines.entry == 1))
+        inside = ((box.walls.pos >= [0.6635, 0.2985, -1.0])
+                  & (box.walls.pos <= [0.8245, 0.7015, 0.161])).all(axis=1)
+        assert mine.sum() > 100 and inside[mine].all()
     # no two wall particles closer than half a spacing
     pairs = neighbours_bruteforce(walls, len(walls), walls, len(walls), 0.5 * s)
     assert (pairs[:, 0] == pairs[:, 1]).all()
@@ -249,7 +258,7 @@ def test_still_water_holds_in_a_3d_tank(tmp_path):
     surface within a tenth of dx, the water at rest."""
     out = tmp_path / "still.h5"
     r = run_cli(CASES / "still_water_3d.yaml", "--output", out, "--set", "particles.dx=0.025",
-                "--set", "time.end=0.4")
+                "--set", "time.end=0.4", "--set", "probes.force=[{name: F, wall: tank}]")
     assert r.returncode == 0, r.stderr
     probes = read_probes(out)
     late = probes["time"] >= 0.2
@@ -259,6 +268,13 @@ def test_still_water_holds_in_a_3d_tank(tmp_path):
         assert np.abs(value / (rho_g * depth) - 1.0).max() < 0.01, (name, value.min(),
                                                                     value.max())
     assert np.abs(probes["surface"][late] - 0.25).max() < 0.1 * 0.025
+    # the tank carries the water's weight: the force on it is (0, 0, -M g), the
+    # pressures on opposite sides cancelling
+    weight = 1000.0 * 9.81 * 0.5 * 0.25 * 0.25
+    force = probes["F"][late]
+    assert np.isnan(probes["F"][0]).all()   # t = 0: no evaluation yet
+    assert np.abs(force[:, 2] / -weight - 1.0).max() < 0.01
+    assert np.abs(force[:, :2]).max() < 1e-3 * weight
     last = read_snapshot(out, snapshot_names(out)[-1])
     fluid = last["kind"] == 0
     assert np.linalg.norm(last["velocity"][fluid], axis=1).max() < 0.02

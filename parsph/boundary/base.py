@@ -24,6 +24,9 @@ from typing import Callable
 import numpy as np
 
 from ..geometry import layer_points
+from ..kernels.neighbours import listed_among
+from ..kernels.pairs import WALL_PAIRS, pair_rates
+from ..kernels.records import PairMode, Rates
 from ..kernels.state import RHO, width
 from ..neighbour_lists import VerletList
 from ..particles import ParticleSet
@@ -114,6 +117,25 @@ class BoundaryMethod:
         """This rank's share of the walls' energy, J."""
         return 0.0
 
+    def wall_share(self, fluid: ParticleSet, ev, chosen: np.ndarray) -> np.ndarray:
+        """The acceleration (n_owned, D) of the owned fluid from the wall entries
+        with ``chosen`` (one flag per entry, halo copies included) alone, as the
+        last evaluation of the rates had it (its rows, from the lists in use):
+        -sum_i m_i times it is the force of the fluid on those walls."""
+        near = self.fluid_to_walls
+        n = fluid.n_owned
+        count = np.zeros(n, dtype=np.int64)
+        table = np.empty((n, max(near.table.shape[1], 1)), dtype=near.table.dtype)
+        listed_among(n, near.count, near.table, chosen, count, table)
+        acc = np.zeros((n, self.par.dim))
+        self.add_share(fluid, ev, count, table, acc)
+        return acc
+
+    def add_share(self, fluid, ev, count, table, acc) -> None:
+        """Add to ``acc`` of the owned fluid the walls' share from the listed wall
+        entries (``count, table``: fluid -> walls)."""
+        raise NotImplementedError
+
     def wall_fields(self):
         """(density, pressure) of the owned wall particles, for the snapshots."""
         nw = self.walls.n_owned
@@ -169,6 +191,14 @@ class LayeredWalls(BoundaryMethod):
         self.fluid_to_walls = VerletList(par.support, skin, False, origin, par.support + skin)
         self.walls_to_fluid = VerletList(par.support, skin, False, origin, par.support + skin)
         self.wall_state = np.empty((0, width(par.dim)))
+
+    #: how the fluid's sums take the wall particles (:mod:`parsph.kernels.records`)
+    pair_mode = PairMode(WALL_PAIRS, False)
+
+    def add_share(self, fluid, ev, count, table, acc) -> None:
+        n = fluid.n_owned
+        pair_rates(n, ev.state, self.wall_state, count, table, ev.kern, ev.visc, ev.flow,
+                   self.pair_mode, Rates(np.zeros(n), acc, np.zeros(n)))
 
     def rebuild_lists(self, fluid: ParticleSet) -> None:
         self.fluid_to_walls.build(fluid, self.walls)

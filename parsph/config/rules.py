@@ -131,7 +131,12 @@ def _resolve_walls(case: CaseConfig) -> CaseConfig:
                             f"({allowed})")
         walls.append(w)
     seen = {}
-    for kind in ("pressure", "elevation"):
+    wall_names = [w.name for w in case.walls if w.name]
+    for k, probe in enumerate(case.probes.force):
+        if probe.wall not in wall_names:
+            raise CaseError(f"probes.force[{k}].wall = {probe.wall!r}: no entry of walls has "
+                            f"that name (named walls: {', '.join(map(repr, wall_names)) or 'none'})")
+    for kind in ("pressure", "elevation", "force"):
         for k, probe in enumerate(getattr(case.probes, kind)):
             if not re.fullmatch(r"[A-Za-z0-9_.+-]+", probe.name):
                 raise CaseError(f"probes.{kind}[{k}].name = {_show(probe.name)}: letters, "
@@ -140,7 +145,7 @@ def _resolve_walls(case: CaseConfig) -> CaseConfig:
                 raise CaseError(f"probes.{kind}[{k}].name = {probe.name!r}: already used "
                                 f"({seen.get(probe.name, 'probes.time')}); names must differ")
             seen[probe.name] = f"probes.{kind}[{k}]"
-            if probe.motion and probe.motion not in case.motions:
+            if getattr(probe, "motion", "") and probe.motion not in case.motions:
                 allowed = ", ".join(case.motions) or "none are defined"
                 raise CaseError(f"probes.{kind}[{k}].motion = {probe.motion!r}: no such entry "
                                 f"in motions ({allowed})")

@@ -242,11 +242,20 @@ class ElevationProbeConfig:
 
 
 @dataclass(frozen=True)
+class ForceProbeConfig:
+    name: str = text(dataclasses.MISSING, "probe name (its dataset in /probes)")
+    wall: str = text(dataclasses.MISSING, "the name of an entry of 'walls' (a 3D box: all its "
+                     "faces)")
+
+
+@dataclass(frozen=True)
 class ProbesConfig:
     interval: float = number(0.0, "simulated time between samples, s; 0 = every step "
                              "(sampled at the first step end at or past each time)", ge=0.0)
     pressure: list = items(PressureProbeConfig, "SPH-interpolated pressure at points")
     elevation: list = items(ElevationProbeConfig, "free-surface height at x")
+    force: list = items(ForceProbeConfig, "force of the fluid on a wall, its components "
+                        "(N in 3D, N per metre of width in 2D)")
 
 
 @dataclass(frozen=True)

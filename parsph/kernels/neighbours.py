@@ -133,6 +133,21 @@ def build_lists(pos_q, n_q, ids_q, pos_s, ids_s, grid, radius, skip_same_id, cou
                                      count, table)
 
 
+@jit
+def listed_among(n, count, table, chosen, count_out, table_out):
+    """The rows of a list (``count, table``) for its first ``n`` queries, keeping
+    only the sources j with ``chosen[j]``, in their order, into ``count_out``,
+    ``table_out``: the pairs with one wall of a scene, for the force on it."""
+    for i in range(n):
+        k = 0
+        for a in range(count[i]):
+            j = table[i, a]
+            if chosen[j]:
+                table_out[i, k] = j
+                k += 1
+        count_out[i] = k
+
+
 #: the entries of :func:`displacement_measures`' ``out``
 DISPLACED, SPEED, FRAME_DISPLACED, FRAME_SPEED = range(4)
 MEASURES_WIDTH = 4

@@ -26,6 +26,7 @@ ADDING_NO_TENSION = PairMode(WALL_PAIRS, True)
 
 
 class DummyWalls(LayeredWalls):
+    pair_mode = ADDING_NO_TENSION
     info = INFO
 
     @classmethod

@@ -47,6 +47,10 @@ class LennardJonesWalls(BoundaryMethod):
         kernels.wall_forces(fluid.n_owned, fluid.pos, self.walls.pos, near.count, near.table,
                             self.force, ev.acc)
 
+    def add_share(self, fluid, ev, count, table, acc) -> None:
+        kernels.wall_forces(fluid.n_owned, fluid.pos, self.walls.pos, count, table, self.force,
+                            acc)
+
     def energy(self, fluid) -> float:
         """Lennard-Jones potential energy of the owned fluid particles, J."""
         if fluid.n_owned == 0:
