@@ -44,8 +44,8 @@ class StepChecks:
     def __init__(self, guard, box):
         self.guard = guard
         self.box = box
-        self.box_lo = np.array([lo for lo, _ in box], dtype=float)
-        self.box_hi = np.array([hi for _, hi in box], dtype=float)
+        self.box_lo = tuple(float(lo) for lo, _ in box)
+        self.box_hi = tuple(float(hi) for _, hi in box)
         #: which owned particles stay after a step (outflow), reused step to step
         self.keep = np.empty(0, dtype=np.bool_)
         #: set by a signal handler: [SIGTERM seen, SIGINT seen] on this rank

@@ -17,7 +17,11 @@ alternately, three times each, and reports the ratio of the median loop times
 ``--flat`` runs the dam break at dx = 2.5 mm (2 x 10^4 particles) for 1000
 steps and at dx = 0.3 mm (10^6) for 30, each in a fresh process, and reports
 the time per particle-step of each, their ratio, and the peak memory of each
-process per particle (scripts/results/bench_flat.txt with ``--record``).
+process per particle (scripts/results/bench_flat.txt with ``--record``);
+``--flat --dim 3`` does the same in 3D with SPHERIC Test 2
+(cases/dam_break_3d.yaml) at dx = 4 cm (3.4 x 10^4 particles, fluid and
+walls) for 400 steps and at 8.5 mm (1.4 x 10^6) for 20
+(scripts/results/bench_flat_3d.txt).
 
 ``--against DIR`` times this checkout against another one (for example
 ``git worktree add /tmp/base COMMIT``), alternately, ``--repeat`` times each in
@@ -53,6 +57,8 @@ def main():
     ap.add_argument("--repeat", type=int, default=5, help="runs of each checkout (--against)")
     ap.add_argument("--flat", action="store_true",
                     help="cost per particle-step and memory at 2 x 10^4 and 10^6 particles")
+    ap.add_argument("--dim", type=int, choices=(2, 3), default=2,
+                    help="--flat: the 2D dam break or the 3D one (SPHERIC Test 2)")
     args = ap.parse_args()
     if args.against:
         return against(args)
@@ -157,20 +163,33 @@ def against(args):
     _report(lines, name if args.record else None)
 
 
+#: the --flat runs: case, (dx, steps) from ~2 x 10^4 to ~10^6 particles, the stable
+#: step per metre of dx, the record's name
+FLAT = {
+    # 0.25 h / c0 with h = 1.3 dx, c0 = 24.26 m/s
+    2: ("dam_break", ((0.0025, 1000), (0.0003, 30)), 0.0134, "bench_flat.txt"),
+    # SPHERIC Test 2: 0.25 h / c0 with h = 1.5 dx, c0 = 32.85 m/s; 3.4 x 10^4 and
+    # 1.4 x 10^6 particles (fluid and walls)
+    3: ("dam_break_3d", ((0.04, 400), (0.0085, 20)), 0.0114, "bench_flat_3d.txt"),
+}
+
+
 def flat(args):
     import json
     import resource
     import subprocess
-    case = ROOT / "cases" / "dam_break.yaml"
+    name, sizes, dt_per_dx, record = FLAT[args.dim]
+    case = ROOT / "cases" / f"{name}.yaml"
     out = Path(tempfile.mkdtemp(prefix="parsph-bench-")) / "bench.h5"
-    lines = [f"# parsph dam-break cost per particle-step by size, {time.strftime('%Y-%m-%d')}, "
+    lines = [f"# parsph {name} cost per particle-step by size, {time.strftime('%Y-%m-%d')}, "
              f"NUMBA_NUM_THREADS={os.environ.get('NUMBA_NUM_THREADS', '(numba default)')}",
              f"{'dx':>8} {'fluid':>8} {'all':>8} {'steps':>6} {'loop_s':>8} "
-             f"{'ns/fluid-ps':>11} {'peak_MB':>8} {'bytes/particle':>14}"]
+             f"{'ns/fluid-ps':>11} {'ns/all-ps':>10} {'peak_MB':>8} {'bytes/particle':>14}"]
     rows = []
-    # the stable step is about 0.0134 dx (0.25 h / c0, h = 1.3 dx, c0 = 24.26 m/s)
-    for dx, steps in ((0.0025, 1000), (0.0003, 30)):
-        sets = [f"particles.dx={dx}", f"time.end={steps * 0.0134 * dx:.6g}", "output.interval=1"]
+    for dx, steps in sizes:
+        sets = [f"particles.dx={dx}", f"time.end={steps * dt_per_dx * dx:.6g}",
+                "output.interval=1000", "probes.elevation=[]", "probes.pressure=[]",
+                "probes.force=[]"]
         before = resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss
         r = subprocess.run([sys.executable, "-c", _ONE_RUN, str(case), str(out), *sets],
                            cwd=ROOT, capture_output=True, text=True)
@@ -179,13 +198,14 @@ def flat(args):
         peak_kb = resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss
         loop, n_steps, fluid, total = json.loads(r.stdout.strip().splitlines()[-1])
         ns = 1e9 * loop / (fluid * (n_steps - 1))
+        ns_all = 1e9 * loop / (total * (n_steps - 1))
         peak = peak_kb if peak_kb > before else float("nan")   # the largest run so far
         rows.append(ns)
         lines.append(f"{dx:8.5f} {fluid:8d} {total:8d} {n_steps:6d} {loop:8.2f} {ns:11.1f} "
-                     f"{peak / 1024:8.0f} {1024 * peak / total:14.0f}")
-    lines.append(f"# cost per fluid particle-step at 10^6 / at 2 x 10^4: {rows[1] / rows[0]:.3f}; "
+                     f"{ns_all:10.1f} {peak / 1024:8.0f} {1024 * peak / total:14.0f}")
+    lines.append(f"# cost per fluid particle-step, largest / smallest: {rows[1] / rows[0]:.3f}; "
                  f"the peak memory includes the Python and numba runtime (about 180 MB)")
-    _report(lines, "bench_flat.txt" if args.record else None)
+    _report(lines, record if args.record else None)
 
 
 def _report(lines, record):

@@ -404,12 +404,13 @@ def _guard_for(boundary):
 
 @pytest.mark.parametrize("boundary,depth,crossed", [
     ("lennard_jones", 0.001, True), ("lennard_jones", -0.001, False),
-    ("dummy", 0.004, False), ("dummy", 0.011, True),
-    ("dynamic", 0.004, False), ("dynamic", 0.011, True)])
+    ("dummy", 0.004, False), ("dummy", 0.011, False), ("dummy", 0.016, True),
+    ("dynamic", 0.004, False), ("dynamic", 0.011, False), ("dynamic", 0.016, True)])
 def test_wall_crossing_depth(boundary, depth, crossed):
     # Lennard-Jones particles sit on the wall line; the first layer of dummy or
     # dynamic walls sits half a spacing (0.01 m here) behind it, and fluid may
-    # touch the line
+    # touch the line, or sit in the first layer, between two of its particles;
+    # a quarter spacing beyond the layer (0.015 m) it is through
     from parsph.particles import ParticleSet
     guard, par = _guard_for(boundary)
     pos = np.array([[0.5, 0.1], [0.8, -depth]])

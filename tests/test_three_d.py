@@ -344,3 +344,30 @@ def test_3d_output_reads_back_through_the_xdmf_reader(tmp_path):
         assert np.array_equal(got["points"], snap["position"])   # x, y and z
         assert np.array_equal(got["velocity"], snap["velocity"])
         assert np.array_equal(got["pressure"], snap["pressure"])
+
+
+@needs_mpirun
+@pytest.mark.slow
+@pytest.mark.mpi
+def test_spheric_test2_front_and_heights_against_the_experiment(tmp_path):
+    """SPHERIC Test 2 (cases/dam_break_3d.yaml at its default dx = 4 cm, 2 ranks)
+    to t = 1.5 s against the MARIN gauges (scripts/spheric_test2.py): the
+    front's arrival at H3 and H2 within 0.04 s and at H1 (behind the box,
+    reached round it) within 0.25 s of the experiment's, and the RMS height
+    error over 0-1.5 s at H3 and in the reservoir (H4) below 5 cm. Measured:
+    arrivals 0.235, 0.345, 1.060 s against 0.218, 0.368, 0.920 s; RMS H3
+    3.6 cm, H4 3.1 cm (docs/validation.md); the bounds leave room for the
+    coarse lattice's sensitivity to rounding, not for a different flow."""
+    import sys
+    sys.path.insert(0, str(CASES.parent / "scripts"))
+    import spheric_test2 as st2
+    out = tmp_path / "marin.h5"
+    r = run_ranks(2, CASES / "dam_break_3d.yaml", "--output", out, "--set", "time.end=1.5",
+                  "--set", "output.interval=0.5", timeout=1200)
+    assert r.returncode == 0, r.stderr
+    row = st2.compare(st2.parsph_run(out), st2.experiment(), 1.5, 0.02)
+    for gauge, bound in (("H3", 0.04), ("H2", 0.04), ("H1", 0.25)):
+        assert abs(row[f"arrival_{gauge}_s"] - row[f"arrival_{gauge}_exp_s"]) < bound, row
+    assert row["rms_H3_m"] < 0.05 and row["rms_H4_m"] < 0.05, row
+    force = read_probes(out)["F"]
+    assert np.isfinite(force[1:]).all() and np.abs(force[1:, 0]).max() > 10.0   # the impact

@@ -177,13 +177,17 @@ class LayeredWalls(BoundaryMethod):
 
     @classmethod
     def crossing_depth(cls, par) -> float:
-        # the first layer sits half a spacing behind the line; fluid may touch the line
-        return 0.5 * par.wall_spacing
+        # the first layer sits half a spacing behind the line, its particles a
+        # spacing apart: fluid may touch the line, and a fluid particle may sit
+        # between two of the first layer's, at their depth, and be pushed back
+        # (the 5 mm wave maker's corner particle at t = 0.42 s, 1e-5 m past the
+        # layer's centres); through the layer is a quarter spacing beyond it
+        return 0.75 * par.wall_spacing
 
     @classmethod
     def crossing_text(cls, par) -> str:
-        return (f"beyond the first layer of wall particles, {cls.crossing_depth(par):.3g} m "
-                f"behind the line")
+        return (f"a quarter spacing beyond the first layer of wall particles, "
+                f"{cls.crossing_depth(par):.3g} m behind the line")
 
     def __init__(self, par, walls, skin, origin):
         super().__init__(par, walls, skin, origin)

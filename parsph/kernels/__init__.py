@@ -36,3 +36,20 @@ jit_simd = numba.njit(cache=True, error_model="numpy", fastmath={"reassoc", "con
 jit_inline = numba.njit(cache=True, error_model="numpy", fastmath=False, inline="always")
 
 prange = numba.prange
+
+
+def by_dimension(factory, dim_of):
+    """One kernel source, compiled for each D: ``factory(dim)`` returns the kernel
+    for D = dim, in which numba takes ``dim`` (a closure variable) as a constant,
+    so that loops over the components unroll and what is written for D = 3 only
+    is not compiled into the 2D code. Returns a function that calls the kernel
+    for ``dim_of(*args)`` (each D compiled, or loaded from the cache, at its
+    first call); its docstring is the factory's."""
+    compiled = {dim: factory(dim) for dim in (2, 3)}
+
+    def call(*args):
+        return compiled[dim_of(*args)](*args)
+
+    call.__doc__ = factory.__doc__
+    call.__name__ = factory.__name__
+    return call

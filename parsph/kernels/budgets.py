@@ -7,7 +7,7 @@ the summed vector into named quantities: no caller reads it by position.
 
 import numpy as np
 
-from . import jit
+from . import by_dimension, jit
 from .eos import elastic_energy
 
 #: the entries of :func:`fluid_budget`'s vector: mass (kg), kinetic,
@@ -53,27 +53,34 @@ def fluid_totals(summed) -> dict:
             "elastic_energy": summed[ELASTIC]}
 
 
-@jit
-def mark_leaving(n, pos, vel, rho, lo, hi, keep):
+def mark_leaving(dim):
     """Set ``keep[i]`` False for each of ``[0, n)`` that leaves the run: outside
     the box from ``lo`` to ``hi`` (D values each), or with a non-finite
     position, velocity or density (a particle that has blown up, in a run
     without the guard, would poison its neighbours' sums at the next step).
-    Returns how many leave."""
-    k = 0
-    for i in range(n):
-        # NaN fails every comparison; x - x == 0 only for finite x
-        inside = True
-        finite = rho[i] - rho[i] == 0.0
-        for d in range(pos.shape[1]):
-            x = pos[i, d]
-            u = vel[i, d]
-            inside = inside and x >= lo[d] and x <= hi[d]
-            finite = finite and u - u == 0.0
-        keep[i] = inside and finite
-        if not keep[i]:
-            k += 1
-    return k
+    Returns how many leave. Compiled per D (:func:`parsph.kernels.by_dimension`)."""
+
+    @jit
+    def mark_leaving_in_d(n, pos, vel, rho, lo, hi, keep):
+        k = 0
+        for i in range(n):
+            # NaN fails every comparison; x - x == 0 only for finite x
+            inside = True
+            finite = rho[i] - rho[i] == 0.0
+            for d in range(dim):
+                x = pos[i, d]
+                u = vel[i, d]
+                inside = inside and x >= lo[d] and x <= hi[d]
+                finite = finite and u - u == 0.0
+            keep[i] = inside and finite
+            if not keep[i]:
+                k += 1
+        return k
+
+    return mark_leaving_in_d
+
+
+mark_leaving = by_dimension(mark_leaving, lambda *args: args[1].shape[1])
 
 
 @jit

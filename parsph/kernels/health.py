@@ -8,7 +8,7 @@ import math
 
 import numpy as np
 
-from . import jit
+from . import by_dimension, jit
 
 #: What a scan found, most serious first; 0 = nothing wrong.
 OK = 0
@@ -17,57 +17,56 @@ TOO_FAST = 2
 DENSITY = 3
 
 
-@jit
-def scan_fluid(n_owned, pos, vel, rho, rho0, band, max_speed):
+def scan_fluid(dim):
     """Look for the first non-finite particle, else the fastest one above
     ``max_speed``, else the largest density deviation |rho / rho0 - 1| above
     ``band``.
 
     Returns ``(code, index, value, largest deviation, largest speed)``; the last
-    two are over all owned particles (they feed the run's summary)."""
-    worst_dev = 0.0
-    worst_dev_i = -1
-    worst_speed = 0.0
-    worst_speed_i = -1
-    dim = pos.shape[1]
-    for i in range(n_owned):
-        r = rho[i]
-        # x - x == 0 only for finite x: one test catches NaN and both infinities
-        finite = r - r == 0.0
-        v2 = 0.0
-        for d in range(dim):
-            x = pos[i, d]
-            u = vel[i, d]
-            finite = finite and x - x == 0.0 and u - u == 0.0
-            v2 += u * u   # from 0: in 2D u^2 + v^2 as before
-        if not finite:
-            return NOT_FINITE, i, math.nan, math.nan, math.nan
-        speed = math.sqrt(v2)
-        if speed > worst_speed:
-            worst_speed = speed
-            worst_speed_i = i
-        dev = abs(r / rho0 - 1.0)
-        if dev > worst_dev:
-            worst_dev = dev
-            worst_dev_i = i
-    if worst_speed > max_speed:
-        return TOO_FAST, worst_speed_i, worst_speed, worst_dev, worst_speed
-    if worst_dev > band:
-        return DENSITY, worst_dev_i, worst_dev, worst_dev, worst_speed
-    return OK, -1, 0.0, worst_dev, worst_speed
+    two are over all owned particles (they feed the run's summary). Compiled
+    per D (:func:`parsph.kernels.by_dimension`)."""
+
+    @jit
+    def scan_fluid_in_d(n_owned, pos, vel, rho, rho0, band, max_speed):
+        worst_dev = 0.0
+        worst_dev_i = -1
+        worst_speed = 0.0
+        worst_speed_i = -1
+        for i in range(n_owned):
+            r = rho[i]
+            u = vel[i, 0]
+            x = pos[i, 0]
+            # x - x == 0 only for finite x: one test catches NaN and both infinities
+            finite = x - x == 0.0 and u - u == 0.0 and r - r == 0.0
+            v2 = u * u
+            for d in range(1, dim):
+                x = pos[i, d]
+                u = vel[i, d]
+                finite = finite and x - x == 0.0 and u - u == 0.0
+                v2 += u * u
+            if not finite:
+                return NOT_FINITE, i, math.nan, math.nan, math.nan
+            speed = math.sqrt(v2)
+            if speed > worst_speed:
+                worst_speed = speed
+                worst_speed_i = i
+            dev = abs(r / rho0 - 1.0)
+            if dev > worst_dev:
+                worst_dev = dev
+                worst_dev_i = i
+        if worst_speed > max_speed:
+            return TOO_FAST, worst_speed_i, worst_speed, worst_dev, worst_speed
+        if worst_dev > band:
+            return DENSITY, worst_dev_i, worst_dev, worst_dev, worst_speed
+        return OK, -1, 0.0, worst_dev, worst_speed
+
+    return scan_fluid_in_d
 
 
-@jit
-def _dot(a, i, b, j):
-    """a[i] . b[j] over the last axis, summed in order."""
-    total = a[i, 0] * b[j, 0]
-    for d in range(1, a.shape[1]):
-        total += a[i, d] * b[j, d]
-    return total
+scan_fluid = by_dimension(scan_fluid, lambda *args: args[1].shape[1])
 
 
-@jit
-def wall_passage(n_owned, pos_start, pos, starts_then, starts, edges, normals, depth):
+def wall_passage(dim):
     """What the owned particles did to the walls in one step, from ``pos_start``
     (the walls' corners at ``starts_then``) to ``pos`` (the corners at
     ``starts``; walls only translate). A wall is a flat patch: its corner, its
@@ -84,56 +83,76 @@ def wall_passage(n_owned, pos_start, pos, starts_then, starts, edges, normals, d
     whose path, in the wall's frame, crossed the wall moved ``depth`` to its
     dry side within the wall (extended by ``depth`` beyond each edge, so that
     a corner is closed): ``crossed`` is how far behind the wall it ended (0
-    and -1 when none)."""
-    dim = pos.shape[1]
-    n_edges = edges.shape[1]
-    best = math.inf
-    best_i = -1
-    best_w = -1
-    crossed = 0.0
-    cross_i = -1
-    cross_w = -1
-    length2 = np.empty(n_edges)
-    reach = np.empty(n_edges)
-    r0 = np.empty((1, dim))
-    r = np.empty((1, dim))
-    along0 = np.empty(n_edges)
-    along = np.empty(n_edges)
-    for w in range(starts.shape[0]):
-        tangents = edges[w]
-        for e in range(n_edges):
-            length2[e] = _dot(tangents, e, tangents, e)
-            reach[e] = depth * math.sqrt(length2[e])   # depth, in units of the projection
-        for i in range(n_owned):
-            for d in range(dim):
-                r0[0, d] = pos_start[i, d] - starts_then[w, d]
-            d0 = _dot(r0, 0, normals, w)
-            if d0 < -depth:
-                continue
-            for d in range(dim):
-                r[0, d] = pos[i, d] - starts[w, d]
-            within = True
-            for e in range(n_edges):
-                along[e] = _dot(r, 0, tangents, e)
-                within = within and along[e] >= 0.0 and along[e] <= length2[e]
-            dist = _dot(r, 0, normals, w)
-            if within and dist < best:
-                best = dist
-                best_i = i
-                best_w = w
-            if dist < -depth:
-                # where the path meets the moved wall, as projections on its edges
-                s = (d0 + depth) / (d0 - dist)
-                met = True
-                for e in range(n_edges):
-                    a0 = _dot(r0, 0, tangents, e)
-                    at = a0 + s * (along[e] - a0)
-                    met = met and at >= -reach[e] and at <= length2[e] + reach[e]
-                if met and -dist > crossed:
-                    crossed = -dist
-                    cross_i = i
-                    cross_w = w
-    return best, best_i, best_w, crossed, cross_i, cross_w
+    and -1 when none). Compiled per D (:func:`parsph.kernels.by_dimension`):
+    the second edge exists only in 3D."""
+
+    @jit
+    def wall_passage_in_d(n_owned, pos_start, pos, starts_then, starts, edges, normals, depth):
+        best = math.inf
+        best_i = -1
+        best_w = -1
+        crossed = 0.0
+        cross_i = -1
+        cross_w = -1
+        e2 = dim - 2   # the second edge's index (3D); in 2D the first again, unused
+        for w in range(starts.shape[0]):
+            length1 = _dot(edges[w, 0], edges[w, 0], dim)
+            length2 = _dot(edges[w, e2], edges[w, e2], dim)
+            reach1 = depth * math.sqrt(length1)   # depth, in units of the projection
+            reach2 = depth * math.sqrt(length2)
+            for i in range(n_owned):
+                d0 = _dot_from(pos_start, i, starts_then[w], normals[w], dim)
+                if d0 < -depth:
+                    continue
+                along1 = _dot_from(pos, i, starts[w], edges[w, 0], dim)
+                along2 = _dot_from(pos, i, starts[w], edges[w, e2], dim) if dim == 3 else 0.0
+                d = _dot_from(pos, i, starts[w], normals[w], dim)
+                within = along1 >= 0.0 and along1 <= length1
+                if dim == 3:
+                    within = within and along2 >= 0.0 and along2 <= length2
+                if within and d < best:
+                    best = d
+                    best_i = i
+                    best_w = w
+                if d < -depth:
+                    # where the path meets the moved wall, as projections on its edges
+                    s = (d0 + depth) / (d0 - d)
+                    a0 = _dot_from(pos_start, i, starts_then[w], edges[w, 0], dim)
+                    at = a0 + s * (along1 - a0)
+                    met = at >= -reach1 and at <= length1 + reach1
+                    if dim == 3:
+                        a0 = _dot_from(pos_start, i, starts_then[w], edges[w, e2], dim)
+                        at = a0 + s * (along2 - a0)
+                        met = met and at >= -reach2 and at <= length2 + reach2
+                    if met and -d > crossed:
+                        crossed = -d
+                        cross_i = i
+                        cross_w = w
+        return best, best_i, best_w, crossed, cross_i, cross_w
+
+    return wall_passage_in_d
+
+
+wall_passage = by_dimension(wall_passage, lambda *args: args[2].shape[1])
+
+
+@jit
+def _dot(a, b, dim):
+    """a . b in D = ``dim``, summed in the order of the components (a constant
+    ``dim`` from the caller unrolls the loop)."""
+    total = a[0] * b[0]
+    for d in range(1, dim):
+        total += a[d] * b[d]
+    return total
+
+
+@jit
+def _dot_from(points, i, origin, b, dim):
+    """(points[i] - origin) . b in D = ``dim``, summed in the order of the components."""
+    total = (points[i, 0] - origin[0]) * b[0]
+    for d in range(1, dim):
+        total += (points[i, d] - origin[d]) * b[d]
+    return total
 
 
 @jit

@@ -15,7 +15,7 @@ function of the particles' positions at build time only.
 
 import numpy as np
 
-from . import jit, jit_parallel, prange
+from . import by_dimension, jit, jit_parallel, prange
 from .cells import block_span, cell_index
 
 
@@ -24,9 +24,28 @@ from .cells import block_span, cell_index
 BLOCK = 64
 
 
-def _list_builder(dim):
-    """:func:`build_lists` compiled for D = ``dim`` (a closure constant, as for
-    :func:`parsph.kernels.pairs._pair_loop`: the z work exists only in 3D)."""
+def build_lists(dim):
+    """Fill ``count[:n_q]`` and ``table[:n_q]`` with the sources (indices into
+    ``pos_s``, binned in ``grid``, a :class:`parsph.kernels.records.Grid`)
+    within ``radius`` of each query particle; with ``skip_same_id`` a
+    particle is not its own neighbour. ``count[i]`` is the true number found:
+    where it exceeds the table's width the row was cut, and the caller must
+    build again with a wider table.
+
+    The candidates of a query are the sources of the 3 x 3 (x 3) block of
+    cells around its cell, row by row (plane by plane); D is the length of
+    ``grid.origin``. Queries in the same cell share them, and a
+    rebuild puts the owned fluid in cell order, so consecutive queries mostly
+    do: the candidates are copied once per run of such queries into
+    contiguous buffers, each query's distance tests run over those in one
+    pass without branches (the compiler spreads it over SIMD lanes), and a
+    second pass writes the kept ones. Sloshing tank at dx = 2.5 mm, 24 000
+    particles, one core: 2.5 ms against 6.2 ms reading the candidates from
+    the cells for every query; the same rows.
+
+    Compiled per D (:func:`parsph.kernels.by_dimension`): the z work exists only
+    in the 3D code.
+    """
 
     @jit_parallel
     def build_lists_in_d(pos_q, n_q, ids_q, pos_s, ids_s, grid, radius, skip_same_id, count,
@@ -108,29 +127,7 @@ def _list_builder(dim):
     return build_lists_in_d
 
 
-_LIST_BUILDERS = {dim: _list_builder(dim) for dim in (2, 3)}
-
-
-def build_lists(pos_q, n_q, ids_q, pos_s, ids_s, grid, radius, skip_same_id, count, table):
-    """Fill ``count[:n_q]`` and ``table[:n_q]`` with the sources (indices into
-    ``pos_s``, binned in ``grid``, a :class:`parsph.kernels.records.Grid`)
-    within ``radius`` of each query particle; with ``skip_same_id`` a
-    particle is not its own neighbour. ``count[i]`` is the true number found:
-    where it exceeds the table's width the row was cut, and the caller must
-    build again with a wider table.
-
-    The candidates of a query are the sources of the 3 x 3 (x 3) block of
-    cells around its cell, row by row (plane by plane); D is the length of
-    ``grid.origin``. Queries in the same cell share them, and a
-    rebuild puts the owned fluid in cell order, so consecutive queries mostly
-    do: the candidates are copied once per run of such queries into
-    contiguous buffers, each query's distance tests run over those in one
-    pass without branches (the compiler spreads it over SIMD lanes), and a
-    second pass writes the kept ones. Sloshing tank at dx = 2.5 mm, 24 000
-    particles, one core: 2.5 ms against 6.2 ms reading the candidates from
-    the cells for every query; the same rows."""
-    _LIST_BUILDERS[len(grid.origin)](pos_q, n_q, ids_q, pos_s, ids_s, grid, radius, skip_same_id,
-                                     count, table)
+build_lists = by_dimension(build_lists, lambda *args: len(args[5].origin))
 
 
 @jit
@@ -153,38 +150,48 @@ DISPLACED, SPEED, FRAME_DISPLACED, FRAME_SPEED = range(4)
 MEASURES_WIDTH = 4
 
 
-@jit
-def displacement_measures(pos, pos_ref, vel, n, shift, frame_v, out):
+def displacement_measures(dim):
     """Raise ``out`` to the largest, over i < n, of: [DISPLACED] the squared
     displacement of ``pos[i]`` from ``pos_ref[i]``, [SPEED] the squared speed
     ``vel[i]``, and [FRAME_DISPLACED], [FRAME_SPEED] the same relative to a frame
     that moved by ``shift`` and moves at ``frame_v`` (D values each; with both 0,
-    equal to the first two bit for bit)."""
-    d0 = out[0]
-    v0 = out[1]
-    d1 = out[2]
-    v1 = out[3]
-    dim = pos.shape[1]
-    for i in range(n):
-        moved2 = 0.0
-        speed2 = 0.0
-        frame_moved2 = 0.0
-        frame_speed2 = 0.0
-        # sums of squares from 0: 0 + a = a exactly, so in 2D dx^2 + dy^2 as before
-        for d in range(dim):
-            dx = pos[i, d] - pos_ref[i, d]
-            u = vel[i, d]
-            moved2 += dx * dx
-            speed2 += u * u
-            dx -= shift[d]
-            u -= frame_v[d]
-            frame_moved2 += dx * dx
-            frame_speed2 += u * u
-        d0 = max(d0, moved2)
-        v0 = max(v0, speed2)
-        d1 = max(d1, frame_moved2)
-        v1 = max(v1, frame_speed2)
-    out[0] = d0
-    out[1] = v0
-    out[2] = d1
-    out[3] = v1
+    equal to the first two bit for bit). Compiled per D (each square summed in
+    the order of the components)."""
+
+    @jit
+    def displacement_measures_in_d(pos, pos_ref, vel, n, shift, frame_v, out):
+        d0 = out[0]
+        v0 = out[1]
+        d1 = out[2]
+        v1 = out[3]
+        for i in range(n):
+            dx = pos[i, 0] - pos_ref[i, 0]
+            u = vel[i, 0]
+            moved2 = dx * dx
+            speed2 = u * u
+            dx -= shift[0]
+            u -= frame_v[0]
+            frame_moved2 = dx * dx
+            frame_speed2 = u * u
+            for d in range(1, dim):
+                dx = pos[i, d] - pos_ref[i, d]
+                u = vel[i, d]
+                moved2 += dx * dx
+                speed2 += u * u
+                dx -= shift[d]
+                u -= frame_v[d]
+                frame_moved2 += dx * dx
+                frame_speed2 += u * u
+            d0 = max(d0, moved2)
+            v0 = max(v0, speed2)
+            d1 = max(d1, frame_moved2)
+            v1 = max(v1, frame_speed2)
+        out[0] = d0
+        out[1] = v0
+        out[2] = d1
+        out[3] = v1
+
+    return displacement_measures_in_d
+
+
+displacement_measures = by_dimension(displacement_measures, lambda *args: args[0].shape[1])

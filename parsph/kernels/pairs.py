@@ -45,7 +45,7 @@ import math
 
 import numpy as np
 
-from . import jit_simd, prange
+from . import by_dimension, jit_simd, prange
 from .smoothing import gradient_factor
 from .state import MASS, P_RHO2, RHO, SOUND, VX, VY, VZ, X, Y, Z
 
@@ -59,12 +59,34 @@ BLOCK = 64
 _DX, _DY, _DVX, _DVY, _MJ, _RHOJ, _PJ, _CJ, _DZ, _DVZ = range(10)
 
 
-def _pair_loop(dim):
-    """:func:`pair_rates` compiled for D = ``dim``: numba takes a closure's
-    variables as constants, so the z terms are compiled in only for D = 3 and
-    the 2D loop is, instruction for instruction, what it was before z existed
-    (a D read from the arguments left branches in that changed the 2D sums'
-    last bits under the loop's fast-math licence)."""
+def pair_rates(dim):
+    """Continuity and momentum rates of ``own[0, n_owned)`` from the listed rows
+    of ``other`` (``count, table``: :mod:`parsph.kernels.neighbours`) into ``out``
+    (a :class:`parsph.kernels.records.Rates`: ``drho_dt``, ``acc``); also, per
+    particle, ``out.mu_max[i] = max_j |h v_ij . r_ij / (r_ij^2 + 0.01 h^2)|`` over
+    j within 2h, for the viscous time-step limit (Monaghan & Kos 1999).
+
+    ``kern``, ``visc``, ``flow``: :mod:`parsph.kernels.records`; ``how`` a
+    :class:`parsph.kernels.records.PairMode`: with ``how.mode`` FLUID_PAIRS the
+    rates are set (gravity and diffusion included), with WALL_PAIRS they are
+    added to; ``how.no_tension`` (see the module's text).
+
+    Two passes per particle, so that the arithmetic vectorises: the listed
+    neighbours are copied, in list order, into contiguous scratch columns (one
+    scratch per block of particles), then one loop over those columns takes
+    the pair terms and their sums, which ``jit_simd`` lets the compiler split
+    over SIMD lanes. The lanes and their order depend on the list alone, so
+    every rank sums a particle alike. The skin's pairs (listed, but beyond 2h)
+    add exact zeros: copying every listed neighbour without a test was 5-10%
+    faster than keeping only those within 2h, though the loop then takes a
+    third more terms (sloshing tank at dx = 2.5 mm, one core).
+
+    Compiled per D (:func:`parsph.kernels.by_dimension`: numba takes the closure's
+    ``dim`` as a constant), so the z terms exist only in the 3D loop and the 2D
+    loop is, instruction for instruction, what it was before z existed (a D
+    read from the arguments left branches in that changed the 2D sums' last
+    bits under the loop's fast-math licence).
+    """
 
     @jit_simd
     def pair_rates_in_d(n_owned, own, other, count, table, kern, visc, flow, how, out):
@@ -198,30 +220,5 @@ def _pair_loop(dim):
     return pair_rates_in_d
 
 
-#: the pair loop per D, compiled (or loaded from the cache) at first use
-_PAIR_LOOPS = {dim: _pair_loop(dim) for dim in (2, 3)}
-
-
-def pair_rates(n_owned, own, other, count, table, kern, visc, flow, how, out):
-    """Continuity and momentum rates of ``own[0, n_owned)`` from the listed rows
-    of ``other`` (``count, table``: :mod:`parsph.kernels.neighbours`) into ``out``
-    (a :class:`parsph.kernels.records.Rates`: ``drho_dt``, ``acc``); also, per
-    particle, ``out.mu_max[i] = max_j |h v_ij . r_ij / (r_ij^2 + 0.01 h^2)|`` over
-    j within 2h, for the viscous time-step limit (Monaghan & Kos 1999).
-
-    ``kern``, ``visc``, ``flow``: :mod:`parsph.kernels.records`; ``how`` a
-    :class:`parsph.kernels.records.PairMode`: with ``how.mode`` FLUID_PAIRS the
-    rates are set (gravity and diffusion included), with WALL_PAIRS they are
-    added to; ``how.no_tension`` (see the module's text).
-
-    Two passes per particle, so that the arithmetic vectorises: the listed
-    neighbours are copied, in list order, into contiguous scratch columns (one
-    scratch per block of particles), then one loop over those columns takes
-    the pair terms and their sums, which ``jit_simd`` lets the compiler split
-    over SIMD lanes. The lanes and their order depend on the list alone, so
-    every rank sums a particle alike. The skin's pairs (listed, but beyond 2h)
-    add exact zeros: copying every listed neighbour without a test was 5-10%
-    faster than keeping only those within 2h, though the loop then takes a
-    third more terms (sloshing tank at dx = 2.5 mm, one core).
-    """
-    _PAIR_LOOPS[len(flow.g)](n_owned, own, other, count, table, kern, visc, flow, how, out)
+#: the pair loop, compiled per D (the length of ``flow.g``) at its first call
+pair_rates = by_dimension(pair_rates, lambda *args: len(args[7].g))
