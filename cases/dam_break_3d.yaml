@@ -5,9 +5,9 @@
 # 0.161 m standing on the floor. The geometry, the pressure sensors P1-P8 (on
 # the box's front and top faces), the height gauges H1-H4 (vertical lines on
 # the centreline; H4 in the reservoir) are those of
-# ../shared/reference/spheric_test2_geometry.csv, in its frame (x from the wall
+# parsph/data/spheric_test2_geometry.csv, in its frame (x from the wall
 # opposite the reservoir, y across, z up); the measured heights are in
-# spheric_test2_heights.csv. The probe F is the force of the water on the
+# parsph/data/spheric_test2_heights.csv (both with their sources). The probe F is the force of the water on the
 # box (its components, N).
 #
 #   parsph cases/dam_break_3d.yaml

@@ -246,14 +246,17 @@ def draw_perspective(ax, path, snap: dict, color: str, vmin: float, vmax: float,
 
 def draw_slice(ax, path, snap: dict, color: str, vmin: float, vmax: float, y: float,
                cmap: str = "viridis"):
-    """The particles of a 3D snapshot in the slab [y - dx/2, y + dx/2) (one
-    layer of a lattice, whichever way its rows fall), in x and z: fluid coloured
-    on the shared scale, walls grey; returns the fluid's scatter."""
-    dx = read_attrs(path, "parameters")["dx"]
+    """The fluid particles of a 3D snapshot in the slab [y - dx/2, y + dx/2) (one
+    layer of a lattice, whichever way its rows fall), in x and z, coloured on
+    the shared scale, and the wall particles within a wall spacing of the plane,
+    grey (the walls' own rows need not fall in the fluid's slab); returns the
+    fluid's scatter."""
+    par = read_attrs(path, "parameters")
+    dx = par["dx"]
     pos = snap["position"]
     near = (pos[:, 1] >= y - 0.5 * dx) & (pos[:, 1] < y + 0.5 * dx)
     fluid = (snap["kind"] == Kind.FLUID) & near
-    walls = (snap["kind"] != Kind.FLUID) & near
+    walls = (snap["kind"] != Kind.FLUID) & (np.abs(pos[:, 1] - y) <= par["wall_spacing"])
     values = field_values(snap, color)[near[snap["kind"] == Kind.FLUID]]
     shown = pos[near]
     x0, x1 = shown[:, 0].min() - 2 * dx, shown[:, 0].max() + 2 * dx

@@ -30,7 +30,9 @@ sys.path.insert(0, str(ROOT))
 
 from parsph.io import read_probes  # noqa: E402
 
-EXPERIMENT = ROOT.parent / "shared" / "reference" / "spheric_test2_heights.csv"
+#: the measured heights (a copy of ../shared/reference/spheric_test2_heights.csv,
+#: its source in its header)
+EXPERIMENT = ROOT / "parsph" / "data" / "spheric_test2_heights.csv"
 GAUGES = ("H1", "H2", "H3", "H4")
 #: the gauges the front reaches, in the order it reaches them (H4 is in the reservoir)
 FRONT = ("H3", "H2", "H1")
