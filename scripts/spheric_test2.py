@@ -2,16 +2,18 @@
 """SPHERIC Test 2 (Kleefsman et al. 2005, the MARIN 3D dam break): the water
 heights H1-H4 of runs of cases/dam_break_3d.yaml against the experiment.
 
-    python scripts/spheric_test2.py RUN.h5 [RUN2.h5 ...] [--dualsphysics DIR ...]
+    python scripts/spheric_test2.py RUN.h5 [RUN2.h5 ...] [--dualsphysics DIR[:THREADS] ...]
                                    [--until 6] [--csv T.csv] [--plot H.png]
 
-For each run (parsph's HDF5 files; DualSPHysics' run_marin.sh folders with
-their heights_gauges.csv, from ../shared/anchors/dualsphysics/spheric_test2/):
+For each run (parsph's HDF5 files; DualSPHysics run folders with the heights
+of its gauges in heights_gauges.csv, columns t_s, H1_m .. H4_m, beside its
+Run.out and RunPARTs.csv):
 per gauge, the RMS difference to the measured heights over 0 to ``--until``
 (or to the run's end, if sooner) on the experiment's samples, and the time
 the front first raises the water at H3, H2, H1 above ``--wet`` (2 cm) against
-the experiment's; and the run's spacing, time to its end and run time (wall
-seconds; DualSPHysics': its Run.out). A height is NaN where no water is over
+the experiment's; and the run's spacing and run time (wall seconds to the
+simulated time it reached; DualSPHysics': its RunPARTs.csv). A height is NaN
+where no water is over
 the gauge: it counts as 0 (the floor), as the experiment reads a dry gauge.
 Writes the table as CSV and a figure of the four gauges.
 """
@@ -30,8 +32,7 @@ sys.path.insert(0, str(ROOT))
 
 from parsph.io import read_probes  # noqa: E402
 
-#: the measured heights (a copy of ../shared/reference/spheric_test2_heights.csv,
-#: its source in its header)
+#: the measured heights (their source in the file's header)
 EXPERIMENT = ROOT / "parsph" / "data" / "spheric_test2_heights.csv"
 GAUGES = ("H1", "H2", "H3", "H4")
 #: the gauges the front reaches, in the order it reaches them (H4 is in the reservoir)
@@ -64,22 +65,25 @@ def parsph_run(path) -> dict:
             "seconds": float(summary.get("wall_seconds", np.nan)), "cores": ranks}
 
 
-def dualsphysics_run(folder) -> dict:
-    """Heights and facts of a run_marin.sh folder (heights_gauges.csv, Run.out)."""
+def dualsphysics_run(spec) -> dict:
+    """Heights and facts of a DualSPHysics run folder, given as ``DIR`` or
+    ``DIR:THREADS`` (the solver's files do not say how many threads it had):
+    heights_gauges.csv (heights.py), the spacing from Run.out, the run time
+    to the last part written from RunPARTs.csv (a run stopped early counts to
+    where it got)."""
+    folder, _, threads = str(spec).partition(":")
     folder = Path(folder)
     data = read_table(folder / "heights_gauges.csv")
-    run_out = (folder / "Run.out").read_text(errors="replace")
-    dp = re.search(r"Dp=([0-9.eE+-]+)", run_out)
-    seconds = re.search(r"Runtime:\s*([0-9.]+)\s*sec", run_out) or re.search(
-        r"Total Runtime[^0-9]*([0-9.]+)", run_out)
-    threads = re.search(r"OmpThreads=(\d+)", run_out) or re.search(r"Threads[^0-9]*(\d+)",
-                                                                    run_out)
+    dp = re.search(r"Dp=([0-9.eE+-]+)", (folder / "Run.out").read_text(errors="replace"))
     dp = float(dp.group(1)) if dp else np.nan
-    cores = int(threads.group(1)) if threads else 0
-    return {"label": f"DualSPHysics dp {dp * 100:g} cm, {cores} thread{'s' * (cores > 1)}",
-            "code": "DualSPHysics", "dx": dp, "t": data["t"],
-            **{g: np.nan_to_num(data[g], nan=0.0) for g in GAUGES},
-            "seconds": float(seconds.group(1)) if seconds else np.nan, "cores": cores}
+    parts = [ln.split(";") for ln in (folder / "RunPARTs.csv").read_text().splitlines()[1:]]
+    seconds = float(parts[-1][12]) if parts else np.nan   # SimRuntime [s]
+    cores = int(threads) if threads else 0
+    return {"label": f"DualSPHysics dp {dp * 100:g} cm"
+                     + (f", {cores} thread{'s' * (cores > 1)}" if cores else ""),
+            "code": "DualSPHysics", "dx": dp, "t": data["t_s"],
+            **{g: np.nan_to_num(data[f"{g}_m"], nan=0.0) for g in GAUGES},
+            "seconds": seconds, "cores": cores}
 
 
 def arrival(t, height, wet: float) -> float:
@@ -95,7 +99,8 @@ def compare(run: dict, exp: dict, until: float, wet: float) -> dict:
     keep = (exp["t"] >= 0.0) & (exp["t"] <= end)
     t = exp["t"][keep]
     row = {"run": run["label"], "code": run["code"], "dx_m": run["dx"], "until_s": end,
-           "run_seconds": run["seconds"], "cores": run["cores"]}
+           "run_end_s": float(run["t"][-1]), "run_seconds": run["seconds"],
+           "cores": run["cores"]}
     for g in GAUGES:
         sim = np.interp(t, run["t"], run[g])
         row[f"rms_{g}_m"] = float(np.sqrt(np.mean((sim - exp[g][keep]) ** 2)))
@@ -128,8 +133,9 @@ def plot(runs: list, exp: dict, until: float, path) -> None:
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("runs", nargs="*", help="parsph output files of cases/dam_break_3d.yaml")
-    ap.add_argument("--dualsphysics", nargs="*", default=[],
-                    help="run_marin.sh output folders (with heights_gauges.csv and Run.out)")
+    ap.add_argument("--dualsphysics", nargs="*", default=[], metavar="DIR[:THREADS]",
+                    help="run_marin.sh output folders (with heights_gauges.csv, Run.out "
+                         "and RunPARTs.csv), each with its thread count")
     ap.add_argument("--until", type=float, default=6.0, help="end of the RMS window, s")
     ap.add_argument("--wet", type=float, default=0.02,
                     help="height that marks the front's arrival, m")
@@ -141,7 +147,7 @@ def main(argv=None) -> int:
     exp = experiment()
     runs = [parsph_run(p) for p in args.runs] + [dualsphysics_run(d) for d in args.dualsphysics]
     rows = [compare(r, exp, args.until, args.wet) for r in runs]
-    first = Path(args.runs[0] if args.runs else args.dualsphysics[0])
+    first = Path(args.runs[0] if args.runs else args.dualsphysics[0].partition(":")[0])
     here = first.parent if first.suffix else first
     csv = Path(args.csv) if args.csv else here / "spheric_test2.csv"
     keys = list(rows[0])
@@ -149,14 +155,15 @@ def main(argv=None) -> int:
         fh.write(",".join(keys) + "\n")
         for row in rows:
             fh.write(",".join(str(row[k]) for k in keys) + "\n")
-    print(f"{'run':40s} {'to s':>5s} {'run s':>8s}  RMS H1    H2     H3     H4 (m)   "
+    print(f"{'run':40s} {'to s':>5s} {'run s':>14s}  RMS H1    H2     H3     H4 (m)   "
           "arrival H3 H2 H1 (s)")
     for row in rows:
         rms = " ".join(f"{row[f'rms_{g}_m']:.4f}" for g in GAUGES)
         arr = " ".join(f"{row[f'arrival_{g}_s']:.3f}" for g in FRONT)
-        print(f"{row['run']:40s} {row['until_s']:5.2f} {row['run_seconds']:8.1f}  {rms}   {arr}")
+        took = f"{row['run_seconds']:.1f} to {row['run_end_s']:.2f}"
+        print(f"{row['run']:40s} {row['until_s']:5.2f} {took:>14s}  {rms}   {arr}")
     exp_arr = " ".join(f"{rows[0][f'arrival_{g}_exp_s']:.3f}" for g in FRONT)
-    print(f"{'experiment':40s} {'':5s} {'':8s}  {'':27s}   {exp_arr}")
+    print(f"{'experiment':40s} {'':5s} {'':14s}  {'':27s}   {exp_arr}")
     png = Path(args.plot) if args.plot else here / "spheric_test2.png"
     plot(runs, exp, min(args.until, max(float(r["t"][-1]) for r in runs)), png)
     print(csv)
