@@ -344,6 +344,18 @@ def test_3d_output_reads_back_through_the_xdmf_reader(tmp_path):
         assert np.array_equal(got["points"], snap["position"])   # x, y and z
         assert np.array_equal(got["velocity"], snap["velocity"])
         assert np.array_equal(got["pressure"], snap["pressure"])
+    # and the pictures of a 3D run: a perspective view and a slice per time
+    png = tmp_path / "db_3d.png"
+    import subprocess
+    import sys
+    r = subprocess.run([sys.executable, str(CASES.parent / "scripts" / "plot_3d.py"), str(out),
+                        "--times", "0.0", "0.05", "--out", str(png)], capture_output=True,
+                       text=True, timeout=300)
+    assert r.returncode == 0, r.stderr
+    from PIL import Image
+    image = np.asarray(Image.open(png).convert("L"))
+    assert image.shape[0] > 600 and image.shape[1] > 1000
+    assert (image < 128).mean() > 0.005   # particles and outlines drawn, not a blank page
 
 
 @needs_mpirun
