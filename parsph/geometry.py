@@ -79,10 +79,10 @@ class WallLines:
         shift = self.shifts(t)
         return self.starts + shift, self.ends + shift
 
-    def edges_at(self, t: float, starts=None, ends=None) -> np.ndarray:
-        """The edges at time t (walls only translate: in 3D as set up; in 2D
-        end - start of the moved ends ``starts, ends``, as the guard has always
-        measured them)."""
+    def edges_at(self, starts=None, ends=None) -> np.ndarray:
+        """The edges of the walls moved to ``starts, ends`` (walls only
+        translate: in 3D as set up; in 2D end - start of the moved ends, as the
+        guard has always measured them)."""
         if self.dim == 2 and starts is not None:
             return (ends - starts)[:, None, :]
         return self.edges
@@ -101,7 +101,7 @@ class WallLines:
             if towards is not None and np.dot(self.normals[k], towards) > -1e-6:
                 continue
             a = self.starts[k]
-            foot = a.copy() if self.dim == 3 else a
+            foot = a
             for e in self.edges[k]:
                 t = np.clip(np.dot(p - a, e) / np.dot(e, e), 0.0, 1.0)
                 foot = foot + t * e
@@ -242,7 +242,7 @@ def behind_lines(pos: np.ndarray, lines: WallLines, clearance: float,
     ``ends`` default to the walls as set up (pass ``lines.at(t)`` for moved walls)."""
     starts = lines.starts if starts is None else starts
     ends = lines.ends if ends is None else ends
-    edges = lines.edges_at(0.0, starts, ends)
+    edges = lines.edges_at(starts, ends)
     out = np.zeros(len(pos), dtype=bool)
     for k in range(len(lines)):
         a = starts[k]

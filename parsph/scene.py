@@ -110,10 +110,13 @@ class Scene:
 BYTES_PER_PARTICLE = 700
 
 
-def check_size(case: CaseConfig, par: Parameters = None, memory: float = None) -> None:
+def check_size(case: CaseConfig, par: Parameters = None, memory: float = None,
+               lines: WallLines = None) -> None:
     """Refuse, before anything is allocated, a scene whose particles would not
-    fit in this machine's memory (``memory`` bytes; default: all of it)."""
+    fit in this machine's memory (``memory`` bytes; default: all of it);
+    ``lines``: the case's walls, when already built."""
     par = par or resolve_parameters(case)
+    lines = lines if lines is not None else wall_lines(case)
     fluid = 0.0
     for b in case.fluid:
         count = (math.floor((b.x[1] - b.x[0]) / par.dx + 1e-9)
@@ -122,13 +125,10 @@ def check_size(case: CaseConfig, par: Parameters = None, memory: float = None) -
             count *= math.floor((b.z[1] - b.z[0]) / par.dx + 1e-9)
         fluid += count
     rows = boundary.method_class(case.boundary.method).wall_rows(par)
-    if case.dim == 2:
-        walls = sum((math.dist(w.start, w.end) / par.wall_spacing + 1) * rows
-                    for w in case.walls)
-    else:   # every face of a box, each (extent / spacing + 1)^2 rows
-        lines = wall_lines(case)
-        walls = sum(np.prod(np.linalg.norm(e, axis=1) / par.wall_spacing + 1) * rows
-                    for e in lines.edges)
+    # every wall (a segment, a rectangle, a box's face): (extent / spacing + 1)
+    # particles along each of its edges, in rows layers
+    walls = sum(np.prod(np.linalg.norm(e, axis=1) / par.wall_spacing + 1) * rows
+                for e in lines.edges)
     if memory is None:
         memory = os.sysconf("SC_PAGE_SIZE") * os.sysconf("SC_PHYS_PAGES")
     need = (fluid + walls) * BYTES_PER_PARTICLE
@@ -141,9 +141,9 @@ def check_size(case: CaseConfig, par: Parameters = None, memory: float = None) -
 
 def build_scene(case: CaseConfig) -> Scene:
     par = resolve_parameters(case)
-    check_size(case, par)
-    method = boundary.method_class(case.boundary.method)
     lines = wall_lines(case)
+    check_size(case, par, lines=lines)
+    method = boundary.method_class(case.boundary.method)
     fluid = build_fluid(case, par, lines)
     walls = build_walls(lines, par, method, len(fluid), lambda x: water_surface(case, x),
                         case.dim)

@@ -81,6 +81,34 @@ def _resolve_3d_wall(k: int, w):
     return kind
 
 
+def _resolve_2d_wall(k: int, w):
+    """A 2D wall checked, its end resolved from angle and length where given so."""
+    if w.start is None:
+        raise CaseError(f"walls[{k}].start: required key is missing (first end of the "
+                        "wall, [x, y] m)")
+    if w.side not in _SIDES[2]:
+        raise CaseError(f"walls[{k}].side = {w.side!r}: a 2D wall's side is one of "
+                        + ", ".join(repr(s) for s in _SIDES[2]))
+    for key in ("start", "end"):
+        v = getattr(w, key)
+        if v is not None and len(v) != 2:
+            raise CaseError(f"walls[{k}].{key} = {list(v)}: {len(v)} components in a 2D "
+                            "case; give [x, y]")
+    given = (w.angle is not None, w.length is not None)
+    if w.end is None:
+        if not all(given):
+            raise CaseError(f"walls[{k}].end: missing; give end, or angle and length")
+        a = math.radians(w.angle)
+        # the resolved case holds the end point only
+        w = dataclasses.replace(w, end=(w.start[0] + w.length * math.cos(a),
+                                        w.start[1] + w.length * math.sin(a)),
+                                angle=None, length=None)
+    elif any(given):
+        raise CaseError(f"walls[{k}].end = {list(w.end)}: give end, or angle and length, "
+                        "not both")
+    return w
+
+
 def _resolve_walls(case: CaseConfig) -> CaseConfig:
     """Walls given by angle and length get their end; motions must exist; every
     part of the case in one dimension; vectors left out are zero vectors."""
@@ -96,35 +124,8 @@ def _resolve_walls(case: CaseConfig) -> CaseConfig:
     for k, w in enumerate(case.walls):
         if dim == 3:
             _resolve_3d_wall(k, w)
-            if w.motion and w.motion not in case.motions:
-                allowed = ", ".join(case.motions) or "none are defined"
-                raise CaseError(f"walls[{k}].motion = {w.motion!r}: no such entry in motions "
-                                f"({allowed})")
-            walls.append(w)
-            continue
-        if w.start is None:
-            raise CaseError(f"walls[{k}].start: required key is missing (first end of the "
-                            "wall, [x, y] m)")
-        if w.side not in _SIDES[2]:
-            raise CaseError(f"walls[{k}].side = {w.side!r}: a 2D wall's side is one of "
-                            + ", ".join(repr(s) for s in _SIDES[2]))
-        for key in ("start", "end"):
-            v = getattr(w, key)
-            if v is not None and len(v) != 2:
-                raise CaseError(f"walls[{k}].{key} = {list(v)}: {len(v)} components in a 2D "
-                                "case; give [x, y]")
-        given = (w.angle is not None, w.length is not None)
-        if w.end is None:
-            if not all(given):
-                raise CaseError(f"walls[{k}].end: missing; give end, or angle and length")
-            a = math.radians(w.angle)
-            # the resolved case holds the end point only
-            w = dataclasses.replace(w, end=(w.start[0] + w.length * math.cos(a),
-                                            w.start[1] + w.length * math.sin(a)),
-                                    angle=None, length=None)
-        elif any(given):
-            raise CaseError(f"walls[{k}].end = {list(w.end)}: give end, or angle and length, "
-                            "not both")
+        else:
+            w = _resolve_2d_wall(k, w)
         if w.motion and w.motion not in case.motions:
             allowed = ", ".join(case.motions) or "none are defined"
             raise CaseError(f"walls[{k}].motion = {w.motion!r}: no such entry in motions "
