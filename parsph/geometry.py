@@ -20,7 +20,8 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from .config import CaseConfig
-from .kernels.eos import density_from_pressure
+from .kernels.cells import keep_apart
+from .kernels.eos import densities_from_pressures
 from .motion import make_motion
 
 if TYPE_CHECKING:
@@ -202,8 +203,10 @@ def horizontal(pos: np.ndarray) -> np.ndarray:
 def hydrostatic_density(pos: np.ndarray, surface: np.ndarray, par: Parameters) -> np.ndarray:
     """Inverse Tait density of the pressure rho0 g (surface - height), the height
     along the last axis."""
-    p = par.rho0 * par.gravity * (surface - pos[:, -1])
-    return np.array([density_from_pressure(pi, par.rho0, par.c0, par.gamma) for pi in p])
+    p = np.ascontiguousarray(par.rho0 * par.gravity * (surface - pos[:, -1]))
+    rho = np.empty(len(p))
+    densities_from_pressures(p, par.rho0, par.c0, par.gamma, rho)
+    return rho
 
 
 def _inward_normal(w, fluid_centre):
@@ -333,16 +336,11 @@ def _near_cells(cells: dict, key):
 
 def _drop_close(points, tol):
     """Indices of the points kept when any point closer than ``tol`` to an earlier
-    kept one is dropped."""
-    kept = []
-    cells = {}
-    for k, p in enumerate(points):
-        key = _cell_key(p, tol)
-        near = any(_distance2(p, q) < tol * tol for q in _near_cells(cells, key))
-        if not near:
-            kept.append(k)
-            cells.setdefault(key, []).append(p)
-    return np.array(kept, dtype=np.int64)
+    kept one is dropped (:func:`parsph.kernels.cells.keep_apart`)."""
+    points = np.ascontiguousarray(points, dtype=np.float64)
+    keep = np.empty(len(points), dtype=np.bool_)
+    keep_apart(points, float(tol), keep)
+    return np.flatnonzero(keep)
 
 
 def inner_neighbours(pos, normal, motion, ids, spacing: float) -> np.ndarray:

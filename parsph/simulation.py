@@ -122,6 +122,7 @@ class Simulation:
                                       (self.progress, self.progress.enabled)) if on]
         self.timed_hooks = [h for h in self.hooks if type(h).at_time is not Hook.at_time]
         self.t, self.step, self.dt = 0.0, 0, self.fixed_dt or limit
+        self.step_started = 0
         self.fixed_ratio = 0.0
         self.summary = Summary(output=str(self.path))
         self.signals = self.checks.signals   # [SIGTERM, SIGINT] seen (the handler sets them)
@@ -169,7 +170,7 @@ class Simulation:
         self.dt = dt
         report = self._check_step(t_start)
         report.landed = landing
-        if self.step == 1:
+        if self.step == self.step_started + 1:
             s.first_step_seconds = time.perf_counter() - self.started
         for hook in self.hooks:
             hook.step_end(self, report)
@@ -255,6 +256,8 @@ class Simulation:
             if self.probes.due(self.t):
                 self.probes.sample(self.fluid, self.t)
             self.output.write()
+        #: the step this process began from (0, or the restart snapshot's)
+        self.step_started = self.step
         if not parallel_hdf5_available():
             self.log("note: h5py has no MPI support; snapshots are gathered and written by rank 0")
         self.started = time.perf_counter()

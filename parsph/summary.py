@@ -15,6 +15,9 @@ from .parallel.reduce import largest, total
 @dataclass
 class Summary:
     steps: int = 0
+    #: the steps this process made (``steps`` counts from the run's start, a
+    #: restart's earlier steps included)
+    steps_run: int = 0
     wall_seconds: float = 0.0
     cpu_seconds: float = 0.0
     first_step_seconds: float = 0.0
@@ -50,7 +53,7 @@ class Summary:
         """Fluid particle-steps per second of the loop, compile time excluded
         (the first step, which compiles or loads the kernels, is left out)."""
         loop = self.wall_seconds - self.first_step_seconds
-        return self.fluid_particles * max(self.steps - 1, 0) / loop if loop > 0 else 0.0
+        return self.fluid_particles * max(self.steps_run - 1, 0) / loop if loop > 0 else 0.0
 
     def as_attrs(self) -> dict:
         out = dict(self.__dict__)
@@ -64,7 +67,9 @@ class Summary:
                 f"of the water)") if self.mass_initial > 0 else "no water"
         de = self.energy_final - self.energy_initial
         return [
-            f"steps {self.steps}, wall time {self.wall_seconds:.2f} s, CPU time of rank 0 "
+            f"steps {self.steps}"
+            + (f" ({self.steps_run} in this run)" if self.steps_run != self.steps else "")
+            + f", wall time {self.wall_seconds:.2f} s, CPU time of rank 0 "
             f"{self.cpu_seconds:.2f} s "
             f"(first step, with kernel compilation or loading: {self.first_step_seconds:.2f} s)",
             f"{self.fluid_particles} fluid + {self.particles - self.fluid_particles} wall particles, "
@@ -131,6 +136,7 @@ class Summary:
         # on a shared machine the CPU time is the steadier measure of cost
         self.cpu_seconds = time.process_time() - run.cpu_started
         self.steps = run.step
+        self.steps_run = run.step - run.step_started
         end_budget = run.budget()
         self.mass_final = end_budget["fluid_mass"]
         self.energy_final = end_budget["total_energy"]

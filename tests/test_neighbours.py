@@ -289,3 +289,33 @@ def test_rank_cost_measured_over_a_window():
     assert dom.cost == pytest.approx(2e-3)
     dom._measure_cost(9.0, 4000, 3 * window)     # next window 1e-3 s each: averaged
     assert dom.cost == pytest.approx(1.5e-3)
+
+
+def _greedy_apart(points, tol):
+    """The points kept, in order, when one closer than ``tol`` to a kept one is
+    dropped: every pair checked."""
+    kept = []
+    for k, p in enumerate(points):
+        if all(((p - points[j]) ** 2).sum() >= tol * tol for j in kept):
+            kept.append(k)
+    return np.array(kept, dtype=np.int64)
+
+
+@pytest.mark.parametrize("dim", [2, 3])
+def test_shared_corner_particles_dropped_as_by_every_pair(dim):
+    """keep_apart (the cell search behind build_walls) keeps what checking every
+    pair keeps: clusters of near-coincident points (walls meeting at edges),
+    points on a lattice, a wide sparse spread (cells widened)."""
+    from parsph.kernels.cells import keep_apart
+    rng = np.random.default_rng(7 + dim)
+    tol = 0.01
+    lattice_points = rng.integers(0, 12, size=(300, dim)) * 0.5 * tol
+    clustered = (rng.uniform(0, 0.1, size=(40, dim))[rng.integers(0, 40, 400)]
+                 + rng.normal(scale=0.4 * tol, size=(400, dim)))
+    sparse = rng.uniform(-50, 50, size=(300, dim))
+    for points in (lattice_points, clustered, sparse, np.vstack([clustered, sparse])):
+        keep = np.empty(len(points), dtype=np.bool_)
+        keep_apart(np.ascontiguousarray(points), tol, keep)
+        expected = _greedy_apart(points, tol)
+        assert 0 < len(expected) <= len(points)
+        np.testing.assert_array_equal(np.flatnonzero(keep), expected)

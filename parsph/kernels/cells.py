@@ -134,3 +134,70 @@ def _distance2(pos_a, i, pos_b, j):
     for d in range(pos_a.shape[1]):
         r2 += (pos_a[i, d] - pos_b[j, d]) ** 2
     return r2
+
+
+@jit
+def keep_apart(points, tol, keep):
+    """``keep[k]`` (written) true for the points kept when, in order, a point
+    closer than ``tol`` to a point kept before it is dropped: the wall
+    particles that two walls place at their shared edge or corner count once.
+
+    Kept points are chained per cell of a grid of cells no narrower than
+    ``tol``, so the kept points near one lie in the 3^D cells around its own;
+    the cells are widened until there are at most four per point (wall
+    particles lie on surfaces: most cells are empty)."""
+    n, dim = points.shape
+    keep[:] = False
+    if n == 0:
+        return
+    lower = np.empty(dim)
+    extent = np.empty(dim)
+    for d in range(dim):
+        lower[d] = points[:, d].min()
+        extent[d] = points[:, d].max() - lower[d]
+    cell = tol
+    while True:
+        cells = 1.0
+        for d in range(dim):
+            cells *= math.floor(extent[d] / cell) + 1.0
+        if cells <= 4.0 * n + 64.0:
+            break
+        cell *= 1.5
+    shape = np.empty(dim, dtype=np.int64)
+    for d in range(dim):
+        shape[d] = int(math.floor(extent[d] / cell)) + 1
+    head = np.full(int(cells), -1, dtype=np.int64)
+    chain = np.full(n, -1, dtype=np.int64)
+    key = np.empty(dim, dtype=np.int64)
+    tol2 = tol * tol
+    for k in range(n):
+        for d in range(dim):
+            key[d] = min(int(math.floor((points[k, d] - lower[d]) / cell)), shape[d] - 1)
+        near = False
+        for offset in range(3 ** dim):
+            c = 0
+            inside = True
+            code = offset
+            for d in range(dim - 1, -1, -1):
+                kd = key[d] + (code % 3) - 1
+                code //= 3
+                if kd < 0 or kd >= shape[d]:
+                    inside = False
+                c = c * shape[d] + kd
+            if not inside:
+                continue
+            j = head[c]
+            while j >= 0:
+                if _distance2(points, k, points, j) < tol2:
+                    near = True
+                    break
+                j = chain[j]
+            if near:
+                break
+        if not near:
+            keep[k] = True
+            c = 0
+            for d in range(dim - 1, -1, -1):
+                c = c * shape[d] + key[d]
+            chain[k] = head[c]
+            head[c] = k

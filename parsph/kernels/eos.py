@@ -53,6 +53,13 @@ def density_from_pressure(p, rho0, c0, gamma):
 
 
 @jit
+def densities_from_pressures(p, rho0, c0, gamma, rho):
+    """:func:`density_from_pressure` of every ``p``, into ``rho``."""
+    for i in range(len(p)):
+        rho[i] = density_from_pressure(p[i], rho0, c0, gamma)
+
+
+@jit
 def elastic_energy(rho, rho0, c0, gamma):
     """Stored compression energy per unit mass, e(rho) = int_rho0^rho P / r^2 dr.
 
