@@ -18,7 +18,11 @@
 # H1, its impact on the box and the heights at the gauges over 0-6 s.
 # Settings: dynamic walls (as DualSPHysics' DBC, which the side-by-side runs
 # use), Wendland C2 at h = 1.5 dx, density diffusion 0.1, the kick-drift-kick
-# step; c0 = 10 sqrt(2 g 0.55) = 32.9 m/s. The default dx = 4 cm has 8 430 fluid
+# step; c0 = 10 sqrt(2 g 0.55) = 32.9 m/s. At dx = 2 cm and finer add
+# --set physics.sound_speed_factor=14 (c0 = 46 m/s, about DualSPHysics' 45.2 m/s
+# for this case): with 32.9 m/s the front went through the box's top at its
+# impact (t = 0.35 s) at 2 cm; at 4 cm the higher c0 gave larger errors at H1
+# and H2 (docs/validation.md). The default dx = 4 cm has 8 430 fluid
 # and 25 800 wall particles (DualSPHysics' run of this case at dp = 4 cm, with
 # the depth rounded up to 0.56 m, has 10 850 and 25 067).
 name: dam_break_3d

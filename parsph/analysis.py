@@ -46,7 +46,8 @@ def surge_front(snapshot: dict, radius: float) -> float:
 
 
 def read_reference(name: str = "martin_moyce_1952_n1_front.csv", directory=None) -> dict:
-    """Columns of a reference CSV (comment lines start with '#') as float arrays."""
+    """Columns of a reference CSV (comment lines start with '#') as float arrays
+    (a column that is not all numbers, such as a sensor's name, as strings)."""
     path = Path(directory or REFERENCE_DIR) / name
     with open(path) as fh:
         rows = [line for line in fh if not line.startswith("#") and line.strip()]
@@ -54,8 +55,14 @@ def read_reference(name: str = "martin_moyce_1952_n1_front.csv", directory=None)
     data = {k: [] for k in reader.fieldnames}
     for row in reader:
         for k, v in row.items():
-            data[k].append(float(v))
-    return {k: np.array(v) for k, v in data.items()}
+            data[k].append(v.strip())
+    out = {}
+    for k, v in data.items():
+        try:
+            out[k] = np.array([float(s) for s in v])
+        except ValueError:
+            out[k] = np.array(v)
+    return out
 
 
 def front_errors(t: np.ndarray, x_front: np.ndarray, width: float, gravity: float,

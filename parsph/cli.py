@@ -103,14 +103,15 @@ def main(argv=None) -> int:
         if comm.Get_rank() == 0:
             _fail(str(err))
         return 2
+    start_line = _start_line(case, sim, comm)   # collective: every rank
     if args.check:
         if comm.Get_rank() == 0:
             from .config import to_yaml
             print(to_yaml(case), end="")
-            print(f"# h = {sim.par.h:g} m, c0 = {sim.par.c0:.4g} m/s, stable dt at start "
-                  f"{sim.initial_limit:.3g} s, {len(sim.fluid)} fluid and {len(sim.walls)} "
-                  f"wall particles")
+            print(f"# {start_line}")
         return 0
+    if comm.Get_rank() == 0:
+        print(start_line, flush=True)
     from .guard import GuardStop
     from .io import OutputError
     previous = _catch_signals(sim)
@@ -139,6 +140,21 @@ def main(argv=None) -> int:
         _restore_signals(previous)
     _report(comm, summary)
     return 0
+
+
+def _start_line(case, sim, comm) -> str:
+    """What the run is about to do: its particles, resolution, sound speed and
+    why, stable step, ranks, output (collective: the particle counts are summed)."""
+    from .parallel.reduce import total
+    from .scene import sound_speed
+    c0, speed, basis = sound_speed(case)
+    fluid, walls = (int(v) for v in total(comm, [sim.fluid.n_owned, sim.walls.n_owned]))
+    ranks = comm.Get_size()
+    return (f"{case.name} ({case.dim}D): {fluid} fluid and {walls} wall particles, "
+            f"dx = {sim.par.dx:g} m, h = {sim.par.h:g} m, c0 = {sim.par.c0:.4g} m/s "
+            f"({case.physics.sound_speed_factor:g} x {speed:.4g} m/s, {basis}), "
+            f"stable dt at start {sim.initial_limit:.3g} s; {ranks} rank{'s' * (ranks > 1)}; "
+            f"output {sim.path}")
 
 
 def _report(comm, summary, stop_line=None) -> None:

@@ -18,7 +18,7 @@ import numpy as np
 from . import analysis
 from .analysis import (displacement, front_errors, hydrostatic_errors, read_reference,
                        surface_elevations, surface_profile, surge_front, wall_displacement)
-from .io import read_attrs, read_snapshot, read_times, snapshot_names
+from .io import read_attrs, read_probes, read_snapshot, read_times, snapshot_names
 
 # --------------------------------------------------------------------------- dam break
 
@@ -252,3 +252,110 @@ def gravity_wave_errors(path, t=0.55):
     r = gravity_wave_crests(path, t)
     return ({"height_asymmetry": abs(r["height_asymmetry"])},
             {"crest_speed": 0.5 * (r["speed_left"] + r["speed_right"])})
+
+
+# --------------------------------------------------------------------------- wall impact
+
+#: Lobovsky et al. (2014), H = 0.3 m: the sensors on the downstream wall and
+#: their heights above the floor, m
+LOBOVSKY_SENSORS = {"S1": 0.003, "S2": 0.015, "S3": 0.03, "S4": 0.08}
+#: the window after the first impact over which the plateau and the noise are
+#: measured, in t* = t sqrt(g / H) (the band's pressure falls from its peak by
+#: t* = 3 and the overturning wave's second impact comes after t* = 6)
+PLATEAU = (3.0, 6.0)
+#: the running mean that the noise is measured against spans 0.2 in t*
+NOISE_WINDOW = 0.2
+
+
+def lobovsky_band() -> dict:
+    """Sensor 2's ensemble band (t*, p2.5, median, p97.5 of p / (rho g H))."""
+    ref = read_reference("lobovsky_2014_h300_sensor2_band.csv")
+    return {"t": ref["t_star"], "low": ref["p2.5_star"], "median": ref["median_star"],
+            "high": ref["p97.5_star"]}
+
+
+def lobovsky_curves() -> dict:
+    """Sensors 1, 3 and 4: one measured curve each, {name: (t*, p*)}."""
+    ref = read_reference("lobovsky_2014_h300_sensors_1_3_4.csv")
+    return {str(s): (ref["t_star"][ref["sensor"] == s], ref["p_star"][ref["sensor"] == s])
+            for s in sorted(set(ref["sensor"]))}
+
+
+def running_mean(t: np.ndarray, p: np.ndarray, width: float) -> np.ndarray:
+    """The mean of p over [t - width / 2, t + width / 2] at each sample (t
+    increasing; the window is cut at the ends)."""
+    c = np.concatenate([[0.0], np.cumsum(p)])
+    lo = np.searchsorted(t, t - 0.5 * width, side="left")
+    hi = np.searchsorted(t, t + 0.5 * width, side="right")
+    return (c[hi] - c[lo]) / (hi - lo)
+
+
+def band_timing(band: dict) -> dict:
+    """The spread of the experiment's impact at sensor 2: the band's earliest
+    arrival (its 97.5% curve first at half the median peak) and latest (its
+    2.5% curve there), and the lowest and highest peak values (the 2.5% and
+    97.5% curves' maxima)."""
+    half = 0.5 * band["median"].max()
+    t = band["t"]
+    return {"arrival_early": float(t[np.argmax(band["high"] >= half)]),
+            "arrival_late": float(t[np.argmax(band["low"] >= half)]),
+            "peak_low": float(band["low"].max()), "peak_high": float(band["high"].max()),
+            "peak_time_median": float(t[np.argmax(band["median"])]),
+            "half_peak": float(half)}
+
+
+def wall_impact(path, depth: float = 0.3) -> dict:
+    """A run of cases/wall_impact.yaml against Lobovsky et al. (2014), in t* =
+    t sqrt(g / H) and p* = p / (rho0 g H): sensor 2's arrival (first at half
+    the band's median peak), peak (largest p* before t* = 3) and its time; the
+    plateau (mean over :data:`PLATEAU`) and the share of that window in which
+    the probe's running mean (0.2 in t*) lies inside the band; the noise (std of
+    the probe minus its running mean, over the same window); per other sensor,
+    the RMS of p* - the measured curve on the curve's samples; a NaN reading
+    (no fluid at the probe) counts as a gap and is reported."""
+    par = read_attrs(path, "parameters")
+    probes = read_probes(path)
+    g, rho0 = float(par["gravity"]), float(par["rho0"])
+    scale_t, scale_p = math.sqrt(g / depth), rho0 * g * depth
+    t = probes["time"] * scale_t
+    band = lobovsky_band()
+    timing = band_timing(band)
+    out = {"band": band, "timing": timing, "t": t}
+    p2 = probes["S2"] / scale_p
+    out["S2"] = p2
+    wet = np.isfinite(p2)
+    out["S2_nan_share"] = float(1.0 - wet.mean())
+    first = wet & (t < PLATEAU[0])
+    if first.any():
+        k = np.flatnonzero(first)[np.argmax(p2[first])]
+        out["peak"], out["peak_time"] = float(p2[k]), float(t[k])
+        rising = np.flatnonzero(first & (p2 >= timing["half_peak"]))
+        out["arrival"] = float(t[rising[0]]) if len(rising) else math.nan
+    else:
+        out["peak"] = out["peak_time"] = out["arrival"] = math.nan
+    window = wet & (t >= PLATEAU[0]) & (t <= PLATEAU[1])
+    if window.sum() > 2:
+        tw, pw = t[window], p2[window]
+        mean = running_mean(tw, pw, NOISE_WINDOW)
+        low = np.interp(tw, band["t"], band["low"])
+        high = np.interp(tw, band["t"], band["high"])
+        out["plateau"] = float(pw.mean())
+        out["band_plateau"] = float(np.interp(tw, band["t"], band["median"]).mean())
+        out["inside_share"] = float(((mean >= low) & (mean <= high)).mean())
+        out["noise"] = float(np.std(pw - mean))
+    else:
+        out["plateau"] = out["band_plateau"] = out["inside_share"] = out["noise"] = math.nan
+    for name, (tc, pc) in lobovsky_curves().items():
+        if name not in probes:
+            continue
+        p = probes[name] / scale_p
+        ok = np.isfinite(p)
+        out[name] = p
+        inside = (tc >= t[ok].min()) & (tc <= t[ok].max()) if ok.any() else tc < -1
+        out[f"{name}_rms"] = (float(np.sqrt(np.mean((np.interp(tc[inside], t[ok], p[ok])
+                                                    - pc[inside]) ** 2)))
+                              if inside.any() else math.nan)
+        out[f"{name}_nan_share"] = float(1.0 - ok.mean())
+    if "F" in probes:
+        out["F"] = probes["F"]
+    return out

@@ -26,6 +26,11 @@ class ConstantMotion:
         self.duration = duration
         self.ramp = ramp
 
+    @property
+    def top_speed(self) -> float:
+        """The largest speed the motion reaches, m/s."""
+        return float(np.linalg.norm(self.u))
+
     def _moving_time(self, t: float) -> float:
         return min(max(t - self.start, 0.0), self.duration)
 
@@ -56,6 +61,12 @@ class SineMotion:
         self.a = np.asarray(amplitude, dtype=float)
         self.w = 2.0 * math.pi * frequency
         self.ramp = ramp
+
+    @property
+    def top_speed(self) -> float:
+        """The largest speed the motion reaches (|A|: the ramp and the sine stay
+        within 1), m/s."""
+        return float(np.linalg.norm(self.a))
 
     def _shape(self, t: float):
         """(integral of r sin(w s) ds from 0 to t, r sin(w t), d/dt of that)."""

@@ -19,6 +19,7 @@ from .kernels import records
 from .kernels.smoothing import KERNELS, SUPPORT, normalisation
 from .geometry import (WallLines, _drop_close, behind_lines, horizontal, hydrostatic_density,
                        surface_height, wall_lines, water_surface)
+from .motion import make_motion
 from .particles import Kind, ParticleSet
 
 
@@ -165,13 +166,38 @@ def water_depth(case: CaseConfig) -> float:
     return top - bottom
 
 
+def fastest_wall_speed(case: CaseConfig) -> float:
+    """The largest speed any prescribed wall motion of the case reaches, m/s (0: none)."""
+    return max((make_motion(m).top_speed for m in case.motions.values()), default=0.0)
+
+
+def sound_speed(case: CaseConfig):
+    """(c0, the speed it is a multiple of, what that speed is): c0 =
+    factor max(sqrt(2 g depth), U_wall). The seed paper (section 2.1) takes
+    sqrt(2 g depth), the largest speed of a dam break's water; a wall moving
+    faster drives the water faster, and WCSPH keeps the density within about
+    (U / c0)^2 of rho0 only while c0 is about ten times the flow's fastest
+    speed (Monaghan 1994), so the fastest prescribed wall speed U_wall counts
+    too (the wave maker's plate pushed at 2.5 m/s into 5 cm of water, where
+    sqrt(2 g d) = 0.99 m/s, compressed the water by U / c0 = 25% with the
+    depth's c0 alone, and every wall method stopped)."""
+    ph = case.physics
+    depth = water_depth(case) if ph.depth == AUTO else ph.depth
+    v_char = math.sqrt(2.0 * ph.gravity * depth)
+    wall = fastest_wall_speed(case)
+    if wall > v_char:
+        return ph.sound_speed_factor * wall, wall, "the fastest wall's speed"
+    return ph.sound_speed_factor * v_char, v_char, f"sqrt(2 g {depth:.4g} m)"
+
+
 def resolve_parameters(case: CaseConfig) -> Parameters:
-    """c0 = factor sqrt(2 g depth) (seed paper, section 2.1); D = 2 g depth (D ~ v^2)."""
+    """c0 from :func:`sound_speed`; D = 2 g depth (D ~ v^2, the seed paper's
+    Lennard-Jones strength)."""
     ph, bd = case.physics, case.boundary
     dx = case.particles.dx
     depth = water_depth(case) if ph.depth == AUTO else ph.depth
     v_char = math.sqrt(2.0 * ph.gravity * depth)
-    c0 = ph.sound_speed_factor * v_char
+    c0 = sound_speed(case)[0]
     if c0 <= 0.0:
         raise CaseError(f"physics.gravity = {ph.gravity:g}: gives sound speed 0 "
                         "(c0 = factor sqrt(2 g depth)); gravity must be > 0")

@@ -59,7 +59,8 @@ def parsph_run(path) -> dict:
     with h5py.File(path, "r") as f:
         par, summary = dict(f["parameters"].attrs), dict(f["summary"].attrs)
         ranks = int(f.attrs.get("ranks", 1))
-    return {"label": f"parsph dx {par['dx'] * 100:g} cm, {ranks} rank{'s' * (ranks > 1)}",
+    return {"label": f"parsph dx {par['dx'] * 100:g} cm, c0 {par['c0']:.3g} m/s, "
+                     f"{ranks} rank{'s' * (ranks > 1)}",
             "code": "parsph", "dx": float(par["dx"]), "t": probes["time"],
             **{g: np.nan_to_num(probes[g], nan=0.0) for g in GAUGES},
             "seconds": float(summary.get("wall_seconds", np.nan)), "cores": ranks}

@@ -67,10 +67,23 @@ CATALOGUE = [
               ("boundary.p1=12", "boundary.p2=4"), quick=("particles.dx=0.02", "time.end=0.3")),
     StiffCase("quarter_r0", "fluid started r0/4 from the floor and the wall (dam break)",
               "dam_break", quarter_r0(0.005), quick=quarter_r0(0.02) + ("time.end=0.3",)),
-    StiffCase("plate_2.5", "wave-maker plate at 2.5 m/s instead of 0.8 m/s", "wave_maker",
+    StiffCase("plate_2.5", "wave-maker plate at 2.5 m/s instead of 0.8 m/s (c0 = 10 x 2.5 m/s, "
+              "from the plate's speed)", "wave_maker",
               ("motions.plate.velocity=[2.5,0]", "time.end=0.5"),
               quick=("particles.dx=0.01", "time.end=0.3"), fixed_walls=False),
-    StiffCase("plate_2.5_c40", "the same with c0 four times higher (sound-speed factor 40)",
+    StiffCase("plate_2.5_depth_c0", "the same with the depth's c0 = 10 sqrt(2 g 0.05) = 9.9 m/s "
+              "(sound-speed factor 3.96: the impulsive start compresses the water by U / c0 = "
+              "25%)", "wave_maker",
+              ("motions.plate.velocity=[2.5,0]", "time.end=0.5", "physics.sound_speed_factor=3.962"),
+              quick=("particles.dx=0.01", "time.end=0.3"), fixed_walls=False),
+    StiffCase("plate_2.5_dummy", "the 2.5 m/s plate with dummy walls", "wave_maker",
+              ("motions.plate.velocity=[2.5,0]", "time.end=0.3", "boundary.method=dummy"),
+              quick=("particles.dx=0.01",), fixed_walls=False),
+    StiffCase("plate_2.5_dynamic", "the 2.5 m/s plate with dynamic walls", "wave_maker",
+              ("motions.plate.velocity=[2.5,0]", "time.end=0.3", "boundary.method=dynamic"),
+              quick=("particles.dx=0.01",), fixed_walls=False),
+    StiffCase("plate_2.5_c40", "the 2.5 m/s plate (Lennard-Jones walls) with c0 four times "
+              "higher (sound-speed factor 40)",
               "wave_maker", ("motions.plate.velocity=[2.5,0]", "time.end=0.5",
                              "physics.sound_speed_factor=40"),
               quick=("particles.dx=0.01", "time.end=0.3"), fixed_walls=False),
@@ -80,8 +93,7 @@ CATALOGUE = [
                "physics.sound_speed_factor=40", "boundary.strength=6.25"),
               quick=("particles.dx=0.01", "time.end=0.3"), fixed_walls=False),
     StiffCase("plate_2.5_dummy_c40", "the 2.5 m/s plate with dummy walls and c0 four times "
-              "higher (the impulsive start compresses the water by U / c0: 25% at the paper's "
-              "c0)", "wave_maker",
+              "higher", "wave_maker",
               ("motions.plate.velocity=[2.5,0]", "time.end=0.3", "boundary.method=dummy",
                "physics.sound_speed_factor=40"),
               quick=("particles.dx=0.01",), fixed_walls=False),

@@ -51,3 +51,32 @@ def test_constant_ramp():
     for t in (0.03, 0.15):
         fd = (m.displacement(t + eps)[0] - m.displacement(t - eps)[0]) / (2 * eps)
         assert m.velocity(t)[0] == pytest.approx(fd, rel=1e-6)
+
+
+@pytest.mark.parametrize("motion", [
+    ConstantMotion([0.3, 0.4], start=0.05, duration=0.3, ramp=0.1),
+    SineMotion([0.5, 0.2], frequency=1.3, ramp=0.4),
+    SineMotion([0.0, 0.3, 0.4], frequency=2.0, ramp=0.0),
+], ids=["constant", "sine", "sine-3d"])
+def test_top_speed_is_the_largest_speed_reached(motion):
+    t = np.linspace(0.0, 3.0, 60001)
+    reached = max(np.linalg.norm(motion.velocity(s)) for s in t)
+    assert reached <= motion.top_speed * (1 + 1e-12)
+    assert reached == pytest.approx(motion.top_speed, rel=1e-6)
+
+
+def test_sound_speed_from_the_depth_or_the_fastest_wall():
+    """c0 = factor max(sqrt(2 g depth), U): the wave maker's 0.8 m/s plate is
+    slower than sqrt(2 g 0.05 m) = 0.99 m/s (c0 as the seed paper's), a 2.5 m/s
+    plate sets c0 = 25 m/s."""
+    from conftest import ROOT
+    from parsph.config import load_case
+    from parsph.scene import resolve_parameters, sound_speed
+    case = ROOT / "cases" / "wave_maker.yaml"
+    paper = resolve_parameters(load_case(case))
+    assert paper.c0 == pytest.approx(10 * np.sqrt(2 * 9.81 * 0.05))
+    fast = load_case(case, ["motions.plate.velocity=[2.5, 0]"])
+    assert resolve_parameters(fast).c0 == pytest.approx(25.0)
+    assert sound_speed(fast)[2] == "the fastest wall's speed"
+    tank = load_case(ROOT / "cases" / "sloshing.yaml", ["motions.tank.amplitude=[4.0, 0]"])
+    assert resolve_parameters(tank).c0 == pytest.approx(tank.physics.sound_speed_factor * 4.0)

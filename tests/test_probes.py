@@ -219,3 +219,28 @@ def test_force_probe_needs_a_named_wall():
     from parsph.config import CaseError, load_case
     with pytest.raises(CaseError, match=r"probes.force\[0\].wall = 'roof'.*'floor'"):
         load_case(CASES / "still_water.yaml", ["probes.force=[{name: F, wall: roof}]"])
+
+
+@pytest.mark.slow
+def test_wall_impact_at_the_experiments_time_and_plateau(tmp_path):
+    """cases/wall_impact.yaml at dx = H / 30 with its settings against Lobovsky
+    et al. (2014): sensor 2 is first hit within 0.1 of the band's spread of
+    arrivals in t sqrt(g / H) (the band spans 2.45-2.50; measured 2.52), the
+    probes S1-S3 read at nine samples in ten after the water arrives (measured:
+    S1 in the corner 96%, S2 and S3 all), and the 0.2-wide
+    running mean after the impact (t* = 3-6) lies inside the 2.5-97.5% band at
+    least half of the time (measured: 60%), its mean within 25% of the band's
+    median (measured +13%). The impact peak and the noise are not held to the
+    band here: at this dx they are far outside it (peak 10.7 rho g H against
+    1.8-2.0, noise 0.34)."""
+    from parsph.measure import wall_impact
+    out = run(tmp_path, "impact", "wall_impact", "particles.dx=0.01", "output.interval=0.25")
+    r = wall_impact(out)
+    timing = r["timing"]
+    assert timing["arrival_early"] - 0.1 <= r["arrival"] <= timing["arrival_late"] + 0.1
+    after = r["t"] >= r["arrival"]
+    for name in ("S1", "S2", "S3"):
+        assert np.isfinite(r[name][after]).mean() > (0.9 if name == "S1" else 0.99), name
+    assert r["inside_share"] >= 0.5
+    assert r["plateau"] == pytest.approx(r["band_plateau"], rel=0.25)
+    assert np.isfinite(r["F"][after]).all() and (r["F"][after, 0] >= -1.0).mean() > 0.95

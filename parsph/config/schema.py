@@ -59,7 +59,8 @@ class PhysicsConfig:
     rho0: float = number(1000.0, "reference density, kg/m^3", gt=0.0)
     gamma: float = number(7.0, "Tait exponent", gt=1.0)
     sound_speed_factor: float = number(
-        10.0, "c0 = sound_speed_factor sqrt(2 g depth)", gt=0.0)
+        10.0, "c0 = sound_speed_factor max(sqrt(2 g depth), U), U the fastest prescribed wall "
+        "speed (printed at the start of a run)", gt=0.0)
     depth: typing.Union[float, str] = number(
         AUTO, "water depth in c0 and D, m; 'auto' = height of the water's top above the lowest wall",
         gt=0.0, auto=True)
