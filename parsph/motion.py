@@ -29,7 +29,7 @@ class ConstantMotion:
     @property
     def top_speed(self) -> float:
         """The largest speed the motion reaches, m/s."""
-        return float(np.linalg.norm(self.u))
+        return math.hypot(*self.u)   # (no overflow warning for a huge value)
 
     def _moving_time(self, t: float) -> float:
         return min(max(t - self.start, 0.0), self.duration)
@@ -66,7 +66,7 @@ class SineMotion:
     def top_speed(self) -> float:
         """The largest speed the motion reaches (|A|: the ramp and the sine stay
         within 1), m/s."""
-        return float(np.linalg.norm(self.a))
+        return math.hypot(*self.a)
 
     def _shape(self, t: float):
         """(integral of r sin(w s) ds from 0 to t, r sin(w t), d/dt of that)."""

@@ -67,15 +67,17 @@ def plot(results: list, path) -> None:
     band = results[0][1]["band"]
     curves = lobovsky_curves()
     for ax, name in zip(axes.ravel(), ("S1", "S2", "S3", "S4")):
-        if name == "S2":
-            ax.fill_between(band["t"], band["low"], band["high"], color="0.8",
-                            label="experiment, 2.5-97.5%")
-            ax.plot(band["t"], band["median"], color="black", lw=1.0, label="experiment, median")
-        elif name in curves:
-            ax.plot(*curves[name], color="black", lw=1.2, label="experiment")
         for row, r in results:
             if name in r:
-                ax.plot(r["t"], r[name], lw=0.8, label=row["run"])
+                ax.plot(r["t"], r[name], lw=0.7, alpha=0.8, label=row["run"])
+        # the experiment drawn over the runs, whose noise would hide it
+        if name == "S2":
+            ax.fill_between(band["t"], band["low"], band["high"], color="0.3", alpha=0.45,
+                            zorder=5, label="experiment, 2.5-97.5%")
+            ax.plot(band["t"], band["median"], color="black", lw=1.2, zorder=6,
+                    label="experiment, median")
+        elif name in curves:
+            ax.plot(*curves[name], color="black", lw=1.5, zorder=6, label="experiment")
         ax.axvspan(*PLATEAU, color="tab:green", alpha=0.05)
         ax.set_title(name)
         ax.set_ylabel("p / (rho g H)")
