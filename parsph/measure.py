@@ -256,9 +256,6 @@ def gravity_wave_errors(path, t=0.55):
 
 # --------------------------------------------------------------------------- wall impact
 
-#: Lobovsky et al. (2014), H = 0.3 m: the sensors on the downstream wall and
-#: their heights above the floor, m
-LOBOVSKY_SENSORS = {"S1": 0.003, "S2": 0.015, "S3": 0.03, "S4": 0.08}
 #: the window after the first impact over which the plateau and the noise are
 #: measured, in t* = t sqrt(g / H) (the band's pressure falls from its peak by
 #: t* = 3 and the overturning wave's second impact comes after t* = 6)
@@ -304,7 +301,7 @@ def band_timing(band: dict) -> dict:
             "half_peak": float(half)}
 
 
-def wall_impact(path, depth: float = 0.3) -> dict:
+def wall_impact(path) -> dict:
     """A run of cases/wall_impact.yaml against Lobovsky et al. (2014), in t* =
     t sqrt(g / H) and p* = p / (rho0 g H): sensor 2's arrival (first at half
     the band's median peak), peak (largest p* before t* = 3) and its time; the
@@ -315,7 +312,8 @@ def wall_impact(path, depth: float = 0.3) -> dict:
     (no fluid at the probe) counts as a gap and is reported."""
     par = read_attrs(path, "parameters")
     probes = read_probes(path)
-    g, rho0 = float(par["gravity"]), float(par["rho0"])
+    # H: the run's depth (the column's height above the floor)
+    g, rho0, depth = float(par["gravity"]), float(par["rho0"]), float(par["depth"])
     scale_t, scale_p = math.sqrt(g / depth), rho0 * g * depth
     t = probes["time"] * scale_t
     band = lobovsky_band()
@@ -351,7 +349,8 @@ def wall_impact(path, depth: float = 0.3) -> dict:
         p = probes[name] / scale_p
         ok = np.isfinite(p)
         out[name] = p
-        inside = (tc >= t[ok].min()) & (tc <= t[ok].max()) if ok.any() else tc < -1
+        inside = ((tc >= t[ok].min()) & (tc <= t[ok].max()) if ok.any()
+                  else np.zeros(len(tc), dtype=bool))
         out[f"{name}_rms"] = (float(np.sqrt(np.mean((np.interp(tc[inside], t[ok], p[ok])
                                                     - pc[inside]) ** 2)))
                               if inside.any() else math.nan)

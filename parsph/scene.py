@@ -171,6 +171,14 @@ def fastest_wall_speed(case: CaseConfig) -> float:
     return max((make_motion(m).top_speed for m in case.motions.values()), default=0.0)
 
 
+def depth_speed(case: CaseConfig):
+    """(the depth in c0 and D, sqrt(2 g depth)): physics.depth, or the water's
+    height above the lowest wall."""
+    ph = case.physics
+    depth = water_depth(case) if ph.depth == AUTO else ph.depth
+    return depth, math.sqrt(2.0 * ph.gravity * depth)
+
+
 def sound_speed(case: CaseConfig):
     """(c0, the speed it is a multiple of, what that speed is): c0 =
     factor max(sqrt(2 g depth), U_wall). The seed paper (section 2.1) takes
@@ -182,8 +190,7 @@ def sound_speed(case: CaseConfig):
     sqrt(2 g d) = 0.99 m/s, compressed the water by U / c0 = 25% with the
     depth's c0 alone, and every wall method stopped)."""
     ph = case.physics
-    depth = water_depth(case) if ph.depth == AUTO else ph.depth
-    v_char = math.sqrt(2.0 * ph.gravity * depth)
+    depth, v_char = depth_speed(case)
     wall = fastest_wall_speed(case)
     if wall > v_char:
         return ph.sound_speed_factor * wall, wall, "the fastest wall's speed"
@@ -195,8 +202,7 @@ def resolve_parameters(case: CaseConfig) -> Parameters:
     Lennard-Jones strength)."""
     ph, bd = case.physics, case.boundary
     dx = case.particles.dx
-    depth = water_depth(case) if ph.depth == AUTO else ph.depth
-    v_char = math.sqrt(2.0 * ph.gravity * depth)
+    depth, v_char = depth_speed(case)
     c0 = sound_speed(case)[0]
     if c0 <= 0.0:
         raise CaseError(f"physics.gravity = {ph.gravity:g}: gives sound speed 0 "
