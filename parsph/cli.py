@@ -150,9 +150,12 @@ def _start_line(case, sim, comm) -> str:
     c0, speed, basis = sound_speed(case)
     fluid, walls = (int(v) for v in total(comm, [sim.fluid.n_owned, sim.walls.n_owned]))
     ranks = comm.Get_size()
+    ph = case.physics
+    sums = (f"Riemann-solver sums (eta = {ph.riemann_limiter:g}), "
+            if ph.formulation == "riemann" else "")
     return (f"{case.name} ({case.dim}D): {fluid} fluid and {walls} wall particles, "
             f"dx = {sim.par.dx:g} m, h = {sim.par.h:g} m, c0 = {sim.par.c0:.4g} m/s "
-            f"({case.physics.sound_speed_factor:g} x {speed:.4g} m/s, {basis}), "
+            f"({ph.sound_speed_factor:g} x {speed:.4g} m/s, {basis}), {sums}"
             f"stable dt at start {sim.initial_limit:.3g} s; {ranks} rank{'s' * (ranks > 1)}; "
             f"output {sim.path}")
 

@@ -13,14 +13,14 @@ import time
 import numpy as np
 
 from .kernels import eos
-from .kernels.pairs import FLUID_PAIRS, pair_rates
+from .kernels.pairs import FLUID_PAIRS, NO_NORMALS, pair_rates
 from .kernels.records import PairMode, Rates
 from .kernels.state import pack_fluid, width
 from .neighbour_lists import VerletList
 from .particles import ParticleSet
 
 #: the fluid-fluid sums: the rates are set (gravity and diffusion included)
-FLUID = PairMode(FLUID_PAIRS, False)
+FLUID = PairMode(FLUID_PAIRS, False, NO_NORMALS)
 
 
 class RateEvaluator:

@@ -15,7 +15,7 @@ import numpy as np
 
 from . import boundary
 from .config import AUTO, CaseConfig, CaseError, wall_spacing
-from .kernels import records
+from .kernels import pairs, records
 from .kernels.smoothing import KERNELS, SUPPORT, normalisation
 from .geometry import (WallLines, _drop_close, behind_lines, horizontal, hydrostatic_density,
                        surface_height, wall_lines, water_surface)
@@ -45,6 +45,10 @@ class Parameters:
     wall: Mapping = field(default_factory=lambda: MappingProxyType({}))
     #: the dimension D
     dim: int = 2
+    #: the pair sums: "standard" or "riemann" (:mod:`parsph.kernels.pairs`)
+    formulation: str = "standard"
+    #: eta of the Riemann solver's limiter beta = min(eta max(U_L - U_R, 0), c)
+    riemann_limiter: float = 3.0
 
     @property
     def support(self) -> float:
@@ -53,7 +57,8 @@ class Parameters:
 
     @property
     def with_viscosity(self) -> bool:
-        return self.alpha > 0.0 or self.beta > 0.0
+        """Monaghan's viscosity is on (the Riemann formulation has none)."""
+        return (self.alpha > 0.0 or self.beta > 0.0) and self.formulation == "standard"
 
     def as_attrs(self) -> dict:
         out = {k: getattr(self, k) for k in self.__dataclass_fields__ if k != "wall"}
@@ -87,10 +92,11 @@ class Parameters:
         return (0.0,) * (self.dim - 1) + (-self.gravity,)
 
     def flow(self) -> records.Flow:
-        """Gravity along the last axis, downwards (-y in 2D, -z in 3D), and the
-        delta-SPH constants."""
+        """Gravity along the last axis, downwards (-y in 2D, -z in 3D), the
+        delta-SPH constants and the pair sums' formulation."""
+        form = pairs.RIEMANN if self.formulation == "riemann" else pairs.STANDARD
         return records.Flow(self.gravity_vector, 2.0 * self.delta * self.h * self.c0,
-                            self.rho0 / (self.c0 * self.c0))
+                            self.rho0 / (self.c0 * self.c0), form, self.rho0, self.riemann_limiter)
 
 
 @dataclass
@@ -215,7 +221,8 @@ def resolve_parameters(case: CaseConfig) -> Parameters:
                       gravity=ph.gravity, depth=depth, c0=c0, alpha=ph.alpha, beta=ph.beta,
                       wall_spacing=spacing, boundary=bd.method,
                       kernel=KERNELS[case.particles.kernel], delta=ph.density_diffusion,
-                      kinematic_viscosity=ph.viscosity, slip=bd.slip, wall=wall, dim=case.dim)
+                      kinematic_viscosity=ph.viscosity, slip=bd.slip, wall=wall, dim=case.dim,
+                      formulation=ph.formulation, riemann_limiter=ph.riemann_limiter)
 
 
 def lattice(lo: float, hi: float, dx: float) -> np.ndarray:

@@ -30,9 +30,11 @@ ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
 
 from parsph.io import read_attrs  # noqa: E402
+from parsph.kernels.smoothing import KERNELS  # noqa: E402
 from parsph.measure import PLATEAU, lobovsky_curves, wall_impact  # noqa: E402
 
-COLUMNS = ["run", "method", "dx_m", "H_over_dx", "density_diffusion", "arrival", "arrival_early",
+COLUMNS = ["run", "method", "formulation", "riemann_limiter", "alpha", "kernel", "h_over_dx",
+           "dx_m", "H_over_dx", "density_diffusion", "arrival", "arrival_early",
            "arrival_late", "peak", "peak_low", "peak_high", "peak_time", "peak_time_median",
            "plateau", "band_plateau", "inside_share", "noise", "S1_rms", "S3_rms", "S4_rms",
            "S2_nan_share", "force_max_N_per_m", "run_seconds", "ranks"]
@@ -45,8 +47,18 @@ def measure(path) -> dict:
     r = wall_impact(path)
     method = str(par["boundary"])
     dx = float(par["dx"])
-    row = {"run": f"{method}, dx {dx * 1000:g} mm, delta {float(par['delta']):g}",
-           "method": method, "dx_m": dx, "H_over_dx": 0.3 / dx,
+    # files written before the Riemann formulation have no such attributes
+    formulation = str(par.get("formulation", "standard"))
+    eta, alpha = float(par.get("riemann_limiter", 3.0)), float(par["alpha"])
+    kernel = {v: k for k, v in KERNELS.items()}[int(par["kernel"])]
+    h_over_dx = float(par["h"]) / dx
+    sums = f"Riemann eta {eta:g}" if formulation == "riemann" else f"alpha {alpha:g}"
+    row = {"run": f"{method}, {sums}, delta {float(par['delta']):g}, "
+                  f"{kernel.split('_')[0]} h {h_over_dx:.3g} dx, dx {dx * 1000:g} mm",
+           "method": method, "formulation": formulation,
+           "riemann_limiter": eta if formulation == "riemann" else np.nan,
+           "alpha": alpha if formulation == "standard" else np.nan, "kernel": kernel,
+           "h_over_dx": h_over_dx, "dx_m": dx, "H_over_dx": 0.3 / dx,
            "density_diffusion": float(par["delta"]),
            **{k: r[k] for k in ("arrival", "peak", "peak_time", "plateau", "band_plateau",
                                 "inside_share", "noise", "S2_nan_share")},
@@ -102,15 +114,15 @@ def main(argv=None) -> int:
         if not p.is_file():
             ap.error(f"{p}: no such file")
     results = [measure(p) for p in args.runs]
-    print(f"{'run':38s} {'arrival':>8s} {'peak':>6s} {'t_peak':>6s} {'plateau':>8s} "
+    print(f"{'run':62s} {'arrival':>8s} {'peak':>6s} {'t_peak':>6s} {'plateau':>8s} "
           f"{'inside':>6s} {'noise':>6s} {'S1':>6s} {'S3':>6s} {'S4':>6s} {'NaN':>5s} {'s':>7s}")
     for row, _ in results:
-        print(f"{row['run']:38s} {row['arrival']:8.3f} {row['peak']:6.2f} {row['peak_time']:6.3f} "
+        print(f"{row['run']:62s} {row['arrival']:8.3f} {row['peak']:6.2f} {row['peak_time']:6.3f} "
               f"{row['plateau']:8.3f} {row['inside_share']:6.2f} {row['noise']:6.3f} "
               f"{row['S1_rms']:6.3f} {row['S3_rms']:6.3f} {row['S4_rms']:6.3f} "
               f"{row['S2_nan_share']:5.2f} {row['run_seconds']:7.1f}")
     t = results[0][0]
-    print(f"{'experiment (band)':38s} {t['arrival_early']:.3f}-{t['arrival_late']:.3f} "
+    print(f"{'experiment (band)':62s} {t['arrival_early']:.3f}-{t['arrival_late']:.3f} "
           f"{t['peak_low']:.2f}-{t['peak_high']:.2f} {t['peak_time_median']:6.3f} "
           f"{t['band_plateau']:8.3f}")
     out_csv = args.csv or args.runs[0].with_name("wall_impact.csv")

@@ -4,7 +4,7 @@
 import numpy as np
 
 from parsph.kernels import records
-from parsph.kernels.pairs import FLUID_PAIRS, pair_rates
+from parsph.kernels.pairs import FLUID_PAIRS, NO_NORMALS, pair_rates
 from parsph.kernels.records import PairMode, Rates
 from parsph.kernels.smoothing import SUPPORT, normalisation
 from parsph.kernels.state import pack_fluid, width
@@ -32,5 +32,5 @@ def lattice_rates(pos, vel, rho, mass, kernel, h, eos, visc, flow, mode=FLUID_PA
     pack_fluid(0, m, fluid.pos, fluid.vel, fluid.mass, fluid.rho, eos, state, pressure)
     drho, acc, mu = np.zeros(m), np.zeros((m, dim)), np.zeros(m)
     pair_rates(m, state, state, near.count, near.table, kern, visc, flow,
-               PairMode(mode, False), Rates(drho, acc, mu))
+               PairMode(mode, False, NO_NORMALS), Rates(drho, acc, mu))
     return drho, acc

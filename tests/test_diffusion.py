@@ -11,6 +11,7 @@ import numpy as np
 
 from lattice import lattice, lattice_rates
 from parsph.kernels import records
+from parsph.kernels.pairs import STANDARD
 from parsph.kernels.smoothing import CUBIC_SPLINE, SUPPORT
 
 RHO0, C0, G, DELTA = 1000.0, 10.0, 9.81, 0.1
@@ -31,7 +32,7 @@ def diffusion_rates(amplitude, with_top=False):
     m = len(pos)
     eos = records.Tait(RHO0, C0, 7.0, RHO0 * C0 * C0 / 7.0)
     visc = records.Viscosity(0.0, 0.0, False, 0.0, 0.0)
-    flow = records.Flow((0.0, -G), 2.0 * DELTA * H * C0, RHO0 / (C0 * C0))
+    flow = records.Flow((0.0, -G), 2.0 * DELTA * H * C0, RHO0 / (C0 * C0), STANDARD, RHO0, 0.0)
     drho, _ = lattice_rates(pos, np.zeros_like(pos), rho, np.full(m, RHO0 * DX * DX),
                             CUBIC_SPLINE, H, eos, visc, flow)
     edge = SUPPORT * H

@@ -91,6 +91,17 @@ def test_dynamic_walls_bitwise(tmp_path):
     assert "rebalanced slabs" in r.stdout
 
 
+@pytest.mark.parametrize("method", ["dummy", "dynamic"])
+def test_riemann_formulation_bitwise(tmp_path, method):
+    # the wall normals the Riemann damping reads travel with the wall particles
+    # into the halo
+    serial, parallel, _ = run_both(tmp_path, CASES / "dam_break.yaml", "particles.dx=0.01",
+                                   "time.end=0.2", "output.interval=0.05",
+                                   f"boundary.method={method}", "physics.formulation=riemann",
+                                   "physics.alpha=0")
+    assert_identical(serial, parallel)
+
+
 @pytest.mark.parametrize("ranks,case,sets", [
     # with 3 and 4 ranks the middle ranks have neighbours on both sides: two-sided
     # halos, migration both ways, and the slabs rebalanced as the water spreads

@@ -19,6 +19,7 @@ from parsph.geometry import wall_lines
 from parsph.io import read_probes, read_snapshot, read_times, snapshot_names
 from parsph.kernels import records
 from parsph.kernels.cells import neighbours_bruteforce
+from parsph.kernels.pairs import STANDARD
 from parsph.kernels.eos import density_from_pressure
 from parsph.kernels.smoothing import CUBIC_SPLINE, SUPPORT, WENDLAND_C2
 from parsph.neighbour_lists import VerletList
@@ -116,7 +117,7 @@ def test_pressure_gradient_balances_gravity_in_a_3d_lattice(kernel, h_factor, bo
                     for z in pos[:, 2]])
     eos = records.Tait(rho0, c0, 7.0, rho0 * c0 * c0 / 7.0)
     visc = records.Viscosity(0.0, 0.0, False, 0.0, 0.0)
-    flow = records.Flow((0.0, 0.0, -g), 0.0, rho0 / (c0 * c0))
+    flow = records.Flow((0.0, 0.0, -g), 0.0, rho0 / (c0 * c0), STANDARD, rho0, 0.0)
     drho, acc = lattice_rates(pos, np.zeros_like(pos), rho, rho * dx ** 3, kernel, h, eos,
                               visc, flow)
     edge = SUPPORT * h

@@ -7,7 +7,7 @@ import pytest
 
 from lattice import lattice, lattice_rates
 from parsph.kernels import records
-from parsph.kernels.pairs import FLUID_PAIRS, WALL_PAIRS
+from parsph.kernels.pairs import FLUID_PAIRS, STANDARD, WALL_PAIRS
 from parsph.kernels.smoothing import CUBIC_SPLINE, SUPPORT, WENDLAND_C2
 
 NU = 1.0e-3     # m^2/s
@@ -25,7 +25,7 @@ def shear_rates(kernel, h_factor, nu, wall_nu=0.0, mode=FLUID_PAIRS, dx=0.005, k
     h = h_factor * dx
     eos = records.Tait(RHO0, 20.0, 7.0, RHO0 * 400.0 / 7.0)
     visc = records.Viscosity(0.0, 0.0, False, nu, wall_nu)
-    flow = records.Flow((0.0, 0.0), 0.0, RHO0 / 400.0)
+    flow = records.Flow((0.0, 0.0), 0.0, RHO0 / 400.0, STANDARD, RHO0, 0.0)
     _, acc = lattice_rates(pos, vel, np.full(m, RHO0), np.full(m, RHO0 * dx * dx), kernel, h,
                            eos, visc, flow, mode)
     edge = SUPPORT * h

@@ -196,13 +196,19 @@ class LayeredWalls(BoundaryMethod):
         self.walls_to_fluid = VerletList(par.support, skin, False, origin, par.support + skin)
         self.wall_state = np.empty((0, width(par.dim)))
 
-    #: how the fluid's sums take the wall particles (:mod:`parsph.kernels.records`)
-    pair_mode = PairMode(WALL_PAIRS, False)
+    #: in the fluid's sums over the wall particles, only a positive pressure of
+    #: the fluid particle enters (:mod:`parsph.kernels.records`)
+    no_tension = False
+
+    def wall_pairs(self) -> PairMode:
+        """How the fluid's sums take the wall particles (with the walls' normals:
+        the Riemann formulation damps the approach along them)."""
+        return PairMode(WALL_PAIRS, self.no_tension, self.walls.normal)
 
     def add_share(self, fluid, ev, count, table, acc) -> None:
         n = fluid.n_owned
         pair_rates(n, ev.state, self.wall_state, count, table, ev.kern, ev.visc, ev.flow,
-                   self.pair_mode, Rates(np.zeros(n), acc, np.zeros(n)))
+                   self.wall_pairs(), Rates(np.zeros(n), acc, np.zeros(n)))
 
     def rebuild_lists(self, fluid: ParticleSet) -> None:
         self.fluid_to_walls.build(fluid, self.walls)

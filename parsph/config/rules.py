@@ -165,7 +165,22 @@ def parse_case(data: dict) -> CaseConfig:
         raise CaseError(refusal)
     check_geometry(case)
     _check_method(case)
+    _check_formulation(case, data)
     return case
+
+
+def _check_formulation(case: CaseConfig, data: dict) -> None:
+    """The Riemann formulation has no artificial viscosity: an alpha or beta the
+    case gives would be ignored, so it is refused."""
+    if case.physics.formulation != "riemann":
+        return
+    given = data.get("physics") or {}
+    for key in ("alpha", "beta"):
+        value = getattr(case.physics, key)
+        if key in given and value > 0.0:
+            raise CaseError(f"physics.{key} = {value:g}: not used with physics.formulation = "
+                            f"'riemann' (the Riemann solver's dissipation replaces the "
+                            f"artificial viscosity); remove physics.{key} or set it to 0")
 
 
 def _check_method(case: CaseConfig) -> None:

@@ -69,6 +69,14 @@ class PhysicsConfig:
         0.0, "kinematic viscosity of the laminar viscous term (Morris et al. 1997), m^2/s; "
         "0 = off (inviscid, the seed paper); water at 20 C: 1.0e-6", ge=0.0)
     beta: float = number(0.0, "Monaghan artificial viscosity, quadratic term", ge=0.0)
+    formulation: str = text(
+        "standard", "the pair sums: 'standard' (the seed paper's, with Monaghan's artificial "
+        "viscosity) or 'riemann' (Zhang, Hu & Adams 2017: a linearised Riemann solver between "
+        "each pair, whose dissipation replaces the artificial viscosity; for wall loads)",
+        choices=("standard", "riemann"))
+    riemann_limiter: float = number(
+        3.0, "eta of the Riemann solver's dissipation limiter beta = min(eta max(U_L - U_R, 0), "
+        "c) (Zhang, Hu & Adams 2017: 3); with physics.formulation = 'riemann'", ge=0.0)
     density_diffusion: float = number(
         0.0, "delta of the delta-SPH density diffusion (Molteni & Colagrossi 2009, hydrostatic "
         "part removed as Fourtakas et al. 2019); 0 = off, 0.1 is usual", ge=0.0, le=1.0)

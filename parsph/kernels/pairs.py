@@ -26,6 +26,34 @@ taken out as Fourtakas et al. (2019) do, so still water is left alone:
     D_i = 2 delta h c0 sum_j (rho_j - rho_i - rho^H_ji) (r_j - r_i) . grad_i W_ij / r_ij^2 V_j,
     rho^H_ji = rho0 g . (r_j - r_i) / c0^2   (linearised Tait law).
 
+With ``flow.formulation`` RIEMANN the pair terms are those of the
+weakly compressible SPH of Zhang, Hu & Adams (2017, J. Comput. Phys. 335,
+605-620): along the line of each pair a linearised Riemann problem between
+i (left) and j (right), with U_L = v_i . e_ij, U_R = v_j . e_ij, e_ij =
+(r_j - r_i) / r_ij, gives
+
+    U* = (U_L + U_R) / 2 + (P_L - P_R) / (2 rho_ij c_ij),
+    P* = (P_L + P_R) / 2 + rho_ij beta (U_L - U_R) / 2,
+    beta = min(eta max(U_L - U_R, 0), c_ij)   (their low-dissipation limiter, eta = 3),
+
+and the sums
+
+    d rho_i / dt = 2 rho_i sum_j V_j (v_i - v*_ij) . grad_i W_ij,
+    d v_i / dt   = - 2 sum_j m_j P* / (rho_i rho_j) grad_i W_ij  [+ g],
+
+V_j = m_j / rho_j: the Riemann solver's dissipation takes the place of the
+artificial viscosity (alpha, beta unused). In U*, as in the diffusion term
+below, the hydrostatic part of P_L - P_R (rho0 g . (r_i - r_j)) is taken out,
+so that still water is left alone where the kernel is cut (at the free
+surface); without it U* diffuses the hydrostatic pressure like the
+uncorrected delta-SPH term does. Wall particles in the sums (dummy, dynamic)
+enter with their own pressure and velocity, as in the standard sums; in the
+damping, as Zhang et al. do for a wall, the approach is the fluid particle's
+along the wall's normal n: U_L - U_R = -2 (v_i - v_w) . n (n into the water,
+``how.normal``), the mirror state's. Along e_ij, wall particles ahead of water
+running along a wall would brake it: the front of the wall-impact case's dam
+break arrived at t sqrt(g / H) = 2.76 instead of 2.45-2.50.
+
 The same loop serves fluid neighbours (``FLUID_PAIRS``: the sums start from
 zero, gravity and diffusion are added) and wall particles that take part in
 the sums (``WALL_PAIRS``: dummy and dynamic walls, added to what is there),
@@ -52,14 +80,23 @@ from .state import MASS, P_RHO2, RHO, SOUND, VX, VY, VZ, X, Y, Z
 FLUID_PAIRS = 0
 WALL_PAIRS = 1
 
+#: ``flow.formulation``: the seed paper's sums with Monaghan's viscosity, or the
+#: Riemann solver's (Zhang, Hu & Adams 2017)
+STANDARD = 0
+RIEMANN = 1
+
+#: ``how.normal`` when the neighbours are not wall particles
+NO_NORMALS = np.zeros((0, 3))
+
 
 #: particles per block of the parallel loop (each block has its own scratch)
 BLOCK = 64
-#: columns of the scratch rows: one neighbour's values relative to i (z last, in 3D only)
-_DX, _DY, _DVX, _DVY, _MJ, _RHOJ, _PJ, _CJ, _DZ, _DVZ = range(10)
+#: columns of the scratch rows: one neighbour's values relative to i (z last, in
+#: 3D only); in the Riemann loop, then the neighbour's wall normal (D columns)
+_DX, _DY, _DVX, _DVY, _MJ, _RHOJ, _PJ, _CJ, _DZ, _DVZ, _NX = range(11)
 
 
-def pair_rates(dim):
+def pair_rates(dim, formulation=STANDARD):
     """Continuity and momentum rates of ``own[0, n_owned)`` from the listed rows
     of ``other`` (``count, table``: :mod:`parsph.kernels.neighbours`) into ``out``
     (a :class:`parsph.kernels.records.Rates`: ``drho_dt``, ``acc``); also, per
@@ -85,8 +122,10 @@ def pair_rates(dim):
     ``dim`` as a constant), so the z terms exist only in the 3D loop and the 2D
     loop is, instruction for instruction, what it was before z existed (a D
     read from the arguments left branches in that changed the 2D sums' last
-    bits under the loop's fast-math licence).
+    bits under the loop's fast-math licence). The formulation is a closure
+    constant too: the RIEMANN terms are not compiled into the STANDARD loop.
     """
+    riemann = formulation == RIEMANN
 
     @jit_simd
     def pair_rates_in_d(n_owned, own, other, count, table, kern, visc, flow, how, out):
@@ -107,14 +146,19 @@ def pair_rates(dim):
         gz = flow.g[dim - 1] if dim == 3 else 0.0
         alpha = visc.alpha
         beta = visc.beta
-        with_viscosity = visc.on
+        with_viscosity = visc.on and not riemann
+        rho0 = flow.rho0
+        limiter = flow.limiter
+        normals = how.normal
+        # Riemann damping of the approach to a wall along its normal (module's text)
+        against_walls = riemann and adding and normals.shape[0] > 0
         nu = visc.wall_nu if adding else visc.nu
         laminar = nu > 0.0
         width = max(table.shape[1], 1)
         # particles in blocks, each with its own scratch (one allocation per block)
         n_blocks = (n_owned + BLOCK - 1) // BLOCK
         for b in prange(n_blocks):
-            s = np.empty((8 + 2 * (dim - 2), width))
+            s = np.empty((_NX + dim if riemann else 8 + 2 * (dim - 2), width))
             for i in range(b * BLOCK, min((b + 1) * BLOCK, n_owned)):
                 if adding and count[i] == 0:
                     continue
@@ -126,9 +170,12 @@ def pair_rates(dim):
                 uzi = own[i, VZ] if dim == 3 else 0.0
                 rhoi = own[i, RHO]
                 pi_term = own[i, P_RHO2]
+                # the Riemann solver's pressure jump takes the pressure as it is
+                p_jump = pi_term * rhoi * rhoi if riemann else 0.0
                 if no_tension:
                     pi_term = max(pi_term, 0.0)
                 ci = own[i, SOUND]
+                p_i = pi_term * rhoi * rhoi if riemann else 0.0
                 # every listed neighbour, the skin's pairs too: beyond 2h the kernel
                 # gradient f is exactly 0 and so is every term they add; keeping
                 # only those within 2h made each copy wait on the last one's test
@@ -146,6 +193,9 @@ def pair_rates(dim):
                     s[_RHOJ, a] = other[j, RHO]
                     s[_PJ, a] = other[j, P_RHO2]
                     s[_CJ, a] = other[j, SOUND]
+                    if against_walls:
+                        for c in range(dim):
+                            s[_NX + c, a] = normals[j, c]
                 sum_rho = 0.0
                 sum_diff = 0.0
                 ax = 0.0
@@ -169,7 +219,39 @@ def pair_rates(dim):
                         vdotr += s[_DVZ, a] * dz
                     mj = s[_MJ, a]
                     rhoj = s[_RHOJ, a]
-                    sum_rho += mj * f * vdotr
+                    if riemann:
+                        # a dry dummy wall particle has m_j = rho_j = 0: V_j = 0
+                        vol_j = mj / max(rhoj, 1e-6 * rhoi)
+                        rho_ij = 0.5 * (rhoi + rhoj)
+                        c_ij = 0.5 * (ci + s[_CJ, a])
+                        g_dot_r = gx * dx + gy * dy
+                        if dim == 3:
+                            g_dot_r += gz * dz
+                        p_j = s[_PJ, a] * rhoj * rhoj
+                        # P_L - P_R less its hydrostatic part rho0 g . (r_i - r_j)
+                        dp = p_jump - p_j - rho0 * g_dot_r
+                        # (v_i - v*) . grad_i W = f r (U_R - U_L) / 2 - f r dp / (2 rho c)
+                        # with (U_R - U_L) r = v_ij . r_ij; times 2 rho_i V_j (rho_i: below)
+                        sum_rho += vol_j * f * (vdotr + r * dp / (rho_ij * c_ij))
+                        # U_L - U_R, the pair's rate of approach (> 0: closing): along
+                        # e_ij between fluid particles, twice the approach along the
+                        # wall's normal n (into the water) against a wall particle
+                        if against_walls:
+                            dvn = s[_DVX, a] * s[_NX, a] + s[_DVY, a] * s[_NX + 1, a]
+                            if dim == 3:
+                                dvn += s[_DVZ, a] * s[_NX + 2, a]
+                            closing = max(-2.0 * dvn, 0.0)
+                        else:
+                            closing = max(-vdotr / max(r, 1e-9 * h), 0.0)
+                        damping = rho_ij * min(limiter * closing, c_ij) * closing
+                        # 2 m_j P* / (rho_i rho_j) = V_j (P_L + P_R + damping) / rho_i
+                        coef = vol_j * f * (p_i + p_j + damping) / rhoi
+                        ax -= coef * dx
+                        ay -= coef * dy
+                        if dim == 3:
+                            az -= coef * dz
+                    else:
+                        sum_rho += mj * f * vdotr
                     if diffusion > 0.0:
                         # (r_j - r_i) . grad_i W_ij / r^2 = -f
                         g_dot_r = gx * dx + gy * dy
@@ -178,16 +260,17 @@ def pair_rates(dim):
                         excess = rhoj - rhoi + hydro * g_dot_r
                         sum_diff -= excess * f * mj / rhoj
                     mu = h * vdotr / (r2 + eta2)
-                    coef = pi_term + s[_PJ, a]
-                    if with_viscosity:
-                        m_neg = min(mu, 0.0)   # only approaching pairs are damped
-                        coef += (-alpha * (ci + s[_CJ, a]) * m_neg
-                                 + 2.0 * beta * m_neg * m_neg) / (rhoi + rhoj)
-                    coef *= mj * f
-                    ax -= coef * dx
-                    ay -= coef * dy
-                    if dim == 3:
-                        az -= coef * dz
+                    if not riemann:
+                        coef = pi_term + s[_PJ, a]
+                        if with_viscosity:
+                            m_neg = min(mu, 0.0)   # only approaching pairs are damped
+                            coef += (-alpha * (ci + s[_CJ, a]) * m_neg
+                                     + 2.0 * beta * m_neg * m_neg) / (rhoi + rhoj)
+                        coef *= mj * f
+                        ax -= coef * dx
+                        ay -= coef * dy
+                        if dim == 3:
+                            az -= coef * dz
                     if laminar:
                         # nu (rho_i + rho_j) / (rho_i rho_j) = nu / rho_j + nu / rho_i; a
                         # dry dummy wall particle has m_j = rho_j = 0 (the floor keeps 0 / 0 out)
@@ -202,6 +285,8 @@ def pair_rates(dim):
                 mu_i = 0.0
                 for a in range(k):
                     mu_i = max(mu_i, s[_DX, a])
+                if riemann:
+                    sum_rho *= rhoi
                 if adding:
                     drho_dt[i] += sum_rho
                     acc[i, 0] += ax
@@ -220,5 +305,20 @@ def pair_rates(dim):
     return pair_rates_in_d
 
 
-#: the pair loop, compiled per D (the length of ``flow.g``) at its first call
-pair_rates = by_dimension(pair_rates, lambda *args: len(args[7].g))
+def _variants(factory):
+    """The pair loop for each D and formulation (``flow.g``'s length and
+    ``flow.formulation``: args[7]), each compiled at its first call."""
+    per_formulation = {form: by_dimension(lambda dim, form=form: factory(dim, form),
+                                          lambda *args: len(args[7].g))
+                       for form in (STANDARD, RIEMANN)}
+
+    def call(*args):
+        return per_formulation[args[7].formulation](*args)
+
+    call.__doc__ = factory.__doc__
+    call.__name__ = factory.__name__
+    return call
+
+
+#: the pair loop, compiled per D and formulation
+pair_rates = _variants(pair_rates)

@@ -32,8 +32,11 @@ Viscosity = namedtuple("Viscosity", "alpha beta on nu wall_nu")
 
 #: Body force ``g`` (a tuple of D components: its length tells the pair loops
 #: the dimension) and the delta-SPH diffusion: ``diffusion`` = 2 delta h c0
-#: (0 = off), ``hydro`` = rho0 / c0^2 (the linearised hydrostatic density).
-Flow = namedtuple("Flow", "g diffusion hydro")
+#: (0 = off), ``hydro`` = rho0 / c0^2 (the linearised hydrostatic density);
+#: ``formulation`` which pair sums (:mod:`parsph.kernels.pairs`: STANDARD or
+#: RIEMANN, which picks the compiled loop), with ``rho0`` and the Riemann
+#: solver's dissipation limiter ``limiter`` (eta of Zhang, Hu & Adams 2017).
+Flow = namedtuple("Flow", "g diffusion hydro formulation rho0 limiter")
 
 #: A cell list (:mod:`parsph.kernels.cells`): ``start``, ``items`` (arrays), the
 #: lattice ``origin`` (a tuple of D: its length tells the kernels D),
@@ -57,8 +60,10 @@ Rates = namedtuple("Rates", "drho_dt acc mu_max")
 #: How :func:`parsph.kernels.pairs.pair_rates` treats the neighbour set:
 #: ``mode`` FLUID_PAIRS (the rates are set, gravity and diffusion included) or
 #: WALL_PAIRS (added to); ``no_tension`` lets only a positive P_i / rho_i^2 of the
-#: summing particle enter (a wall cannot pull water: dummy walls).
-PairMode = namedtuple("PairMode", "mode no_tension")
+#: summing particle enter (a wall cannot pull water: dummy walls); ``normal``
+#: the neighbours' wall normals (n, D) when they are wall particles (the
+#: Riemann formulation's wall damping), else an empty (0, D) array.
+PairMode = namedtuple("PairMode", "mode no_tension normal")
 
 #: The wall side of :func:`parsph.boundary.dummy.kernels.wall_state`, per wall entry
 #: (owned and halo copies): ``rows`` the packed rows (:mod:`parsph.kernels.state`;

@@ -13,20 +13,17 @@ from __future__ import annotations
 import numpy as np
 
 from ...geometry import inner_neighbours
-from ...kernels.pairs import WALL_PAIRS, pair_rates
-from ...kernels.records import DummyWall, DummyWallSide, FluidSide, PairMode
+from ...kernels.pairs import pair_rates
+from ...kernels.records import DummyWall, DummyWallSide, FluidSide
 from ...kernels.state import RHO, position_columns, velocity_columns
 from ..base import LayeredWalls
 from . import kernels
 from .info import INFO
 
-#: the fluid's sums over its wall neighbours: added to the fluid's; only a
-#: positive P_i / rho_i^2 of the fluid particle enters (a wall cannot pull water)
-ADDING_NO_TENSION = PairMode(WALL_PAIRS, True)
-
-
 class DummyWalls(LayeredWalls):
-    pair_mode = ADDING_NO_TENSION
+    #: the fluid's sums over its wall neighbours: only a positive P_i / rho_i^2 of
+    #: the fluid particle enters (a wall cannot pull water)
+    no_tension = True
     info = INFO
 
     @classmethod
@@ -70,7 +67,7 @@ class DummyWalls(LayeredWalls):
                            near.table, ev.kern, ev.eos, ev.flow, self.constants)
         near = self.fluid_to_walls
         pair_rates(fluid.n_owned, ev.state, rows, near.count, near.table, ev.kern, ev.visc,
-                   ev.flow, ADDING_NO_TENSION, ev.rates())
+                   ev.flow, self.wall_pairs(), ev.rates())
 
     def wall_fields(self):
         """As in the last evaluation of the rates (the half step)."""

@@ -25,14 +25,15 @@ import numpy as np
 
 from ...geometry import horizontal, hydrostatic_density
 from ...kernels import budgets, eos
-from ...kernels.pairs import WALL_PAIRS, pair_rates
+from ...kernels.pairs import NO_NORMALS, WALL_PAIRS, pair_rates
 from ...kernels.records import PairMode, Rates
 from ...kernels.state import pack_fluid
 from ..base import Integrated, LayeredWalls
 from .info import INFO
 
-#: both passes add to what is there; the wall's pressure enters as it is
-ADDING = PairMode(WALL_PAIRS, False)
+#: the walls' sums over the fluid (their continuity equation): added to what
+#: is there; the pressures enter as they are
+WALLS_OVER_FLUID = PairMode(WALL_PAIRS, False, NO_NORMALS)
 
 
 class DynamicWalls(LayeredWalls):
@@ -76,10 +77,10 @@ class DynamicWalls(LayeredWalls):
         self.scratch_mu[:] = 0.0
         near = self.walls_to_fluid
         pair_rates(n_walls, rows, ev.state, near.count, near.table, ev.kern, ev.visc, ev.flow,
-                   ADDING, Rates(self.drho_dt, self.scratch_acc, self.scratch_mu))
+                   WALLS_OVER_FLUID, Rates(self.drho_dt, self.scratch_acc, self.scratch_mu))
         near = self.fluid_to_walls
         pair_rates(fluid.n_owned, ev.state, rows, near.count, near.table, ev.kern, ev.visc,
-                   ev.flow, ADDING, ev.rates())
+                   ev.flow, self.wall_pairs(), ev.rates())
 
     def energy(self, fluid) -> float:
         """Elastic energy stored in the owned wall particles' compression, J."""
