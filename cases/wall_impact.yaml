@@ -17,8 +17,23 @@
 # The experiment's tank is 0.15 m wide; this case is its 2D section.
 # dx = H / 60 = 5 mm (7 200 fluid particles); the run ends at
 # t sqrt(g / H) = 7.15 (1.25 s), where the band ends.
-# Settings for loads: dummy walls (a pressure at the wall from the fluid's,
-# Adami et al. 2012) and density diffusion 0.1, the kick-drift-kick step.
+# Settings for loads: the Riemann-solver sums (Zhang, Hu & Adams 2017, their
+# limiter eta = 3) in place of the artificial viscosity, the Wendland kernel
+# with h = 2 dx, dynamic walls (wall particles with their own continuity
+# equation, Crespo et al. 2007), the kick-drift-kick step. At this dx sensor 2
+# then reads a noise of 0.046 rho g H (std about its 0.2-wide running mean in
+# t sqrt(g / H); the seed paper's sums with density diffusion 0.1: 0.113) and a
+# pressure after the impact 8% above the band's median, inside the band 69%
+# of the time; at dx = H / 120 0.033 and -3%, 95%. The impact itself is too
+# hard: a first-contact spike of 10 rho g H at this dx (3.0 at H / 120; the
+# band's peaks 1.77-2.00). Dummy walls (--set boundary.method=dummy) hit the
+# band's peak better (1.7-2.0) but read the pressure after the impact 30-38%
+# high, with a noise that does not fall below 0.06; at dx = H / 30 both are
+# coarse (docs/validation.md, "Wall loads", has every method at three dx).
+# The seed paper's sums:
+#   --set physics.formulation=standard --set physics.alpha=0.01
+#   --set physics.density_diffusion=0.1 --set particles.kernel=cubic_spline
+#   --set particles.h_factor=1.3
 name: wall_impact
 time:
   end: 1.25
@@ -26,12 +41,12 @@ time:
   scheme: kick_drift_kick
 particles:
   dx: 0.005
-  h_factor: 1.3
+  kernel: wendland_c2
+  h_factor: 2.0
 physics:
-  alpha: 0.01
-  density_diffusion: 0.1
+  formulation: riemann
 boundary:
-  method: dummy
+  method: dynamic
 walls:
   - {name: floor, start: [0.0, 0.0], end: [1.61, 0.0]}
   - {name: left wall, start: [0.0, 0.0], end: [0.0, 0.6]}

@@ -151,7 +151,7 @@ def _start_line(case, sim, comm) -> str:
     fluid, walls = (int(v) for v in total(comm, [sim.fluid.n_owned, sim.walls.n_owned]))
     ranks = comm.Get_size()
     ph = case.physics
-    sums = (f"Riemann-solver sums (eta = {ph.riemann_limiter:g}), "
+    sums = (f"Riemann-solver sums (eta = {ph.riemann_limiter:g}, no artificial viscosity), "
             if ph.formulation == "riemann" else "")
     return (f"{case.name} ({case.dim}D): {fluid} fluid and {walls} wall particles, "
             f"dx = {sim.par.dx:g} m, h = {sim.par.h:g} m, c0 = {sim.par.c0:.4g} m/s "

@@ -18,7 +18,9 @@ import numpy as np
 from . import analysis
 from .analysis import (displacement, front_errors, hydrostatic_errors, read_reference,
                        surface_elevations, surface_profile, surge_front, wall_displacement)
-from .io import read_attrs, read_probes, read_snapshot, read_times, snapshot_names
+from .io import (read_attrs, read_probe_kinds, read_probes, read_snapshot, read_times,
+                 snapshot_names)
+from .kernels.smoothing import KERNELS
 
 # --------------------------------------------------------------------------- dam break
 
@@ -59,6 +61,45 @@ def pressure_noise(path, t0, t1):
         return float("nan")
     return float(np.mean(values)) / (float(par["rho0"]) * float(par["gravity"]) *
                                      float(par["depth"]))
+
+
+def settings_label(par) -> str:
+    """A run's wall method, pair sums, density diffusion, kernel and dx in a few
+    words, from its ``parameters`` attributes (files written before the Riemann
+    formulation have no ``formulation``: standard)."""
+    formulation = str(par.get("formulation", "standard"))
+    sums = (f"Riemann eta {float(par.get('riemann_limiter', 3.0)):g}" if formulation == "riemann"
+            else f"alpha {float(par['alpha']):g}")
+    kernel = {v: k for k, v in KERNELS.items()}[int(par["kernel"])].split("_")[0]
+    dx = float(par["dx"])
+    return (f"{par['boundary']}, {sums}, delta {float(par['delta']):g}, {kernel} "
+            f"h {float(par['h']) / dx:.3g} dx, dx {dx * 1000:g} mm")
+
+
+def probe_noise(path, t0, t1, window=None):
+    """Per pressure probe of a run, over its wet samples in [t0, t1] s: (mean,
+    noise), both relative to rho0 g depth; the noise is the std of the probe
+    minus its running mean over ``window`` s (default: 0.2 in t sqrt(g / depth),
+    the wall-impact case's :data:`NOISE_WINDOW`), what follows the flow being
+    what that mean keeps."""
+    par = read_attrs(path, "parameters")
+    g, depth = float(par["gravity"]), float(par["depth"])
+    scale = float(par["rho0"]) * g * depth
+    window = NOISE_WINDOW / math.sqrt(g / depth) if window is None else window
+    probes = read_probes(path)
+    t = probes.get("time")
+    out = {}
+    for name, kind in read_probe_kinds(path).items():
+        if kind != "pressure":
+            continue
+        p = probes[name] / scale
+        keep = np.isfinite(p) & (t >= t0) & (t <= t1)
+        if keep.sum() < 3:
+            out[name] = (math.nan, math.nan)
+            continue
+        tw, pw = t[keep], p[keep]
+        out[name] = (float(pw.mean()), float(np.std(pw - running_mean(tw, pw, window))))
+    return out
 
 
 def dam_break_errors(path):
@@ -358,3 +399,20 @@ def wall_impact(path) -> dict:
     if "F" in probes:
         out["F"] = probes["F"]
     return out
+
+
+def wall_impact_errors(path):
+    """The study's errors of a wall-impact run against Lobovsky et al. (2014):
+    the noise (rho g H), the plateau's relative error against the band's median
+    over the same window, and how far sensor 2's peak lies outside the band's
+    range of peaks (relative to the nearer edge; 0 inside)."""
+    r = wall_impact(path)
+    if not math.isfinite(r["plateau"]):
+        raise ValueError("no reading at sensor 2 over the plateau window")
+    low, high = r["timing"]["peak_low"], r["timing"]["peak_high"]
+    outside = max(low - r["peak"], r["peak"] - high, 0.0) / (low if r["peak"] < low else high)
+    return ({"noise": r["noise"], "plateau_error": abs(r["plateau"] / r["band_plateau"] - 1.0),
+             "peak_outside": outside},
+            {"arrival": r["arrival"], "peak": r["peak"], "plateau": r["plateau"],
+             "inside_share": r["inside_share"]})
+

@@ -5,7 +5,8 @@
                             [--set KEY=VAL ...] [--ranks N] [--out DIR] [--results DIR] [--reuse]
                             [--dx-for NAME=DX,DX ...] [--timeout S]
 
-SCENE is one of dam_break, still_water, wave_maker, sloshing, gravity_wave.
+SCENE is one of dam_break, still_water, wave_maker, sloshing, gravity_wave,
+wall_impact.
 Every (variant, dx) is one run of ``python -m parsph cases/SCENE.yaml`` (under
 ``mpirun -n N`` with ``--ranks N``), with the scene's own settings, then the
 variant's, then ``--set``; the last value of a key wins. Each scene's error is
@@ -22,9 +23,12 @@ measured against a reference that does not come from the code:
     gravity_wave  left/right crest-height asymmetry at t = 0.55 s (the scene is
                   symmetric), and the crest speed against the finest run of the
                   same variant (self-convergence, not a reference)
+    wall_impact   sensor 2 against the band of Lobovsky et al. (2014): its noise,
+                  the plateau against the band's median, the impact peak
+                  outside the band's peaks
 
 The variant ``paper`` (the case as it is) always runs; ``--variant`` adds
-built-in ones (delta, wendland, dummy, dynamic, kdk, viscous) or NAME=KEY=VAL,KEY=VAL of your own.
+built-in ones (delta, wendland, dummy, dynamic, kdk, viscous, riemann) or NAME=KEY=VAL,KEY=VAL of your own.
 A run that exits with a nonzero status (refused case, stability guard,
 timeout) is a row whose outcome is ``stopped: <its last stderr line>``, with
 empty errors. Writes DIR/SCENE.csv and DIR/SCENE.png (error against the loop
@@ -75,6 +79,9 @@ BUILTIN_VARIANTS = {
     "kdk": ["time.scheme=kick_drift_kick"],
     # water's own viscosity with no-slip walls (Morris et al. 1997), dummy walls
     "viscous": ["physics.viscosity=1e-6", "boundary.method=dummy", "boundary.slip=no_slip"],
+    # the Riemann-solver sums (Zhang, Hu & Adams 2017) in place of the
+    # artificial viscosity
+    "riemann": ["physics.formulation=riemann", "physics.alpha=0", "physics.beta=0"],
 }
 
 

@@ -15,7 +15,7 @@ from dataclasses import dataclass
 from parsph.convergence import (dam_break_finish, fits, gravity_wave_finish, sloshing_finish,
                                 still_water_finish, wave_maker_finish)
 from parsph.measure import (dam_break_errors, gravity_wave_errors, sloshing_errors,
-                            still_water_errors, wave_maker_errors)
+                            still_water_errors, wall_impact_errors, wave_maker_errors)
 
 RUN_COLUMNS = ["scene", "variant", "dx", "ranks", "particles", "fluid_particles", "steps",
                "dt_min", "dt_max", "wall_seconds", "loop_seconds", "outcome"]
@@ -85,6 +85,13 @@ SCENES = {
         ["crest_speed", "speed_order"], gravity_wave_errors, finish=gravity_wave_finish,
         title="Gravity wave: symmetry; crest speed against the finest run "
               "(self-convergence)"),
+    "wall_impact": Scene(
+        [],
+        {"noise": "sensor 2's noise (std about its running mean), rho g H",
+         "plateau_error": "|plateau / band median - 1|, t sqrt(g/H) = 3-6",
+         "peak_outside": "impact peak outside the band's peaks (relative)"},
+        ["arrival", "peak", "plateau", "inside_share"], wall_impact_errors,
+        title="Wall impact: sensor 2 against Lobovsky et al. (2014)"),
 }
 
 

@@ -31,7 +31,7 @@ sys.path.insert(0, str(ROOT))
 
 from parsph.io import read_attrs  # noqa: E402
 from parsph.kernels.smoothing import KERNELS  # noqa: E402
-from parsph.measure import PLATEAU, lobovsky_curves, wall_impact  # noqa: E402
+from parsph.measure import PLATEAU, lobovsky_curves, settings_label, wall_impact  # noqa: E402
 
 COLUMNS = ["run", "method", "formulation", "riemann_limiter", "alpha", "kernel", "h_over_dx",
            "dx_m", "H_over_dx", "density_diffusion", "arrival", "arrival_early",
@@ -52,10 +52,7 @@ def measure(path) -> dict:
     eta, alpha = float(par.get("riemann_limiter", 3.0)), float(par["alpha"])
     kernel = {v: k for k, v in KERNELS.items()}[int(par["kernel"])]
     h_over_dx = float(par["h"]) / dx
-    sums = f"Riemann eta {eta:g}" if formulation == "riemann" else f"alpha {alpha:g}"
-    row = {"run": f"{method}, {sums}, delta {float(par['delta']):g}, "
-                  f"{kernel.split('_')[0]} h {h_over_dx:.3g} dx, dx {dx * 1000:g} mm",
-           "method": method, "formulation": formulation,
+    row = {"run": settings_label(par), "method": method, "formulation": formulation,
            "riemann_limiter": eta if formulation == "riemann" else np.nan,
            "alpha": alpha if formulation == "standard" else np.nan, "kernel": kernel,
            "h_over_dx": h_over_dx, "dx_m": dx, "H_over_dx": 0.3 / dx,

@@ -50,6 +50,15 @@ def test_pressure_probes_read_hydrostatics(tmp_path):
         error = np.abs(t[name][later] / exact - 1.0)
         assert error.max() < 0.01, (name, error.max())
     assert np.abs(t["surface"][later] - 0.3).max() < 0.25 * par["dx"]
+    # the noise measure of scripts/probe_noise.py: the pressure probes only, their
+    # means rho0 g (H - y) / (rho0 g H) and no noise to speak of
+    from parsph.measure import probe_noise
+    noise = probe_noise(out, 0.5, 1.5)
+    assert list(noise) == ["corner", "floor", "mid", "upper", "wall"]
+    for name, y in (("floor", 0.0), ("corner", 0.0), ("wall", 0.1), ("mid", 0.15),
+                    ("upper", 0.22)):
+        mean, std = noise[name]
+        assert mean == pytest.approx(1.0 - y / 0.3, abs=0.01) and std < 0.005, name
 
 
 def test_probes_do_not_change_the_run(tmp_path):
@@ -222,25 +231,28 @@ def test_force_probe_needs_a_named_wall():
 
 
 @pytest.mark.slow
-def test_wall_impact_at_the_experiments_time_and_plateau(tmp_path):
-    """cases/wall_impact.yaml at dx = H / 30 with its settings against Lobovsky
-    et al. (2014): sensor 2 is first hit within 0.1 of the band's spread of
-    arrivals in t sqrt(g / H) (the band spans 2.45-2.50; measured 2.52), the
-    probes S1-S3 read at nine samples in ten after the water arrives (measured:
-    S1 in the corner 96%, S2 and S3 all), and the 0.2-wide
-    running mean after the impact (t* = 3-6) lies inside the 2.5-97.5% band at
-    least half of the time (measured: 60%), its mean within 25% of the band's
-    median (measured +13%). The impact peak and the noise are not held to the
-    band here: at this dx they are far outside it (peak 10.7 rho g H against
-    1.8-2.0, noise 0.34)."""
+def test_wall_impact_against_the_experiments_band(tmp_path):
+    """cases/wall_impact.yaml as it is (dx = H / 60; the Riemann-solver sums,
+    Wendland h = 2 dx, dynamic walls) against Lobovsky et al. (2014), in
+    t* = t sqrt(g / H) and rho g H: sensor 2 is first hit within 0.05 of the
+    band's spread of arrivals (2.45-2.50; measured 2.431); after the impact
+    (t* = 3-6) its noise (std about the 0.2-wide running mean) is below 0.06
+    (measured 0.046; the seed paper's sums with these walls 0.113), its mean
+    within 20% of the band's median (measured +8%) and its running mean inside
+    the 2.5-97.5% band at least half of the time (measured 69%); S1-S3 read at
+    nine samples in ten after the water arrives, the corner's S1 too (with
+    h = 1.3 dx it had no reading 94% of the time). The impact peak is not held
+    to the band: a first-contact spike of 10.1 at this dx (the band's peaks
+    1.77-2.00)."""
     from parsph.measure import wall_impact
-    out = run(tmp_path, "impact", "wall_impact", "particles.dx=0.01", "output.interval=0.25")
+    out = run(tmp_path, "impact", "wall_impact", "output.interval=0.25")
     r = wall_impact(out)
     timing = r["timing"]
-    assert timing["arrival_early"] - 0.1 <= r["arrival"] <= timing["arrival_late"] + 0.1
+    assert timing["arrival_early"] - 0.05 <= r["arrival"] <= timing["arrival_late"] + 0.05
+    assert r["noise"] < 0.06
+    assert r["plateau"] == pytest.approx(r["band_plateau"], rel=0.2)
+    assert r["inside_share"] >= 0.5
     after = r["t"] >= r["arrival"]
     for name in ("S1", "S2", "S3"):
-        assert np.isfinite(r[name][after]).mean() > (0.9 if name == "S1" else 0.99), name
-    assert r["inside_share"] >= 0.5
-    assert r["plateau"] == pytest.approx(r["band_plateau"], rel=0.25)
+        assert np.isfinite(r[name][after]).mean() > 0.9, name
     assert np.isfinite(r["F"][after]).all() and (r["F"][after, 0] >= -1.0).mean() > 0.95

@@ -18,6 +18,7 @@ from parsph.kernels.smoothing import (CUBIC_SPLINE, SUPPORT, WENDLAND_C2, gradie
 from parsph.kernels.state import MASS, P_RHO2, RHO, SOUND, pack_fluid, width
 from parsph.neighbour_lists import VerletList
 from parsph.particles import ParticleSet
+from parsph.scene import resolve_parameters
 
 RHO0, C0, G, ETA = 1000.0, 20.0, 9.81, 3.0
 DX = 0.01
@@ -216,6 +217,10 @@ def test_riemann_case_without_artificial_viscosity():
     case = parse_case(case_with())
     assert case.physics.formulation == "riemann"
     assert parse_case(case_with(alpha=0.0)).physics.alpha == 0.0
+    # the defaults, which a resolved case (a restart's, --check's) states, are
+    # accepted and not used
+    resolved = parse_case(case_with(alpha=0.01, beta=0.0))
+    assert not resolve_parameters(resolved).with_viscosity
 
 
 @pytest.mark.parametrize("key", ["alpha", "beta"])

@@ -165,19 +165,20 @@ def parse_case(data: dict) -> CaseConfig:
         raise CaseError(refusal)
     check_geometry(case)
     _check_method(case)
-    _check_formulation(case, data)
+    _check_formulation(case)
     return case
 
 
-def _check_formulation(case: CaseConfig, data: dict) -> None:
-    """The Riemann formulation has no artificial viscosity: an alpha or beta the
-    case gives would be ignored, so it is refused."""
+def _check_formulation(case: CaseConfig) -> None:
+    """The Riemann formulation has no artificial viscosity: an alpha or beta
+    other than its default would be ignored, so it is refused (the defaults,
+    which every resolved case file states, are accepted and not used)."""
     if case.physics.formulation != "riemann":
         return
-    given = data.get("physics") or {}
+    defaults = {f.name: f.default for f in dataclasses.fields(case.physics)}
     for key in ("alpha", "beta"):
         value = getattr(case.physics, key)
-        if key in given and value > 0.0:
+        if value not in (0.0, defaults[key]):
             raise CaseError(f"physics.{key} = {value:g}: not used with physics.formulation = "
                             f"'riemann' (the Riemann solver's dissipation replaces the "
                             f"artificial viscosity); remove physics.{key} or set it to 0")

@@ -64,7 +64,8 @@ class PhysicsConfig:
     depth: typing.Union[float, str] = number(
         AUTO, "water depth in c0 and D, m; 'auto' = height of the water's top above the lowest wall",
         gt=0.0, auto=True)
-    alpha: float = number(0.01, "Monaghan artificial viscosity, linear term", ge=0.0)
+    alpha: float = number(0.01, "Monaghan artificial viscosity, linear term (not used with "
+                          "physics.formulation = 'riemann')", ge=0.0)
     viscosity: float = number(
         0.0, "kinematic viscosity of the laminar viscous term (Morris et al. 1997), m^2/s; "
         "0 = off (inviscid, the seed paper); water at 20 C: 1.0e-6", ge=0.0)

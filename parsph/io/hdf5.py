@@ -331,6 +331,15 @@ def read_probes(path) -> dict:
         return {k: f["probes"][k][...] for k in f["probes"]}
 
 
+def read_probe_kinds(path) -> dict:
+    """{name: kind} of a file's probes ('pressure', 'elevation', 'force'; empty
+    if it has none)."""
+    with h5py.File(path, "r") as f:
+        if "probes" not in f:
+            return {}
+        return {k: str(v.attrs["kind"]) for k, v in f["probes"].items() if "kind" in v.attrs}
+
+
 def read_times(path) -> np.ndarray:
     with h5py.File(path, "r") as f:
         return np.array([f["snapshots"][n].attrs["time"] for n in sorted(f["snapshots"])])
