@@ -110,11 +110,12 @@ CATALOGUE = [
               ("particles.kernel=wendland_c2", "particles.h_factor=2.0",
                "boundary.method=dynamic"),
               quick=("particles.dx=0.01", "time.end=0.3"), fixed_walls=False),
-    StiffCase("slosh_10s", "sloshing tank at 2 Hz for 10 s (dx = 1 cm), the paper's c0 and "
-              "no density diffusion", "sloshing",
+    StiffCase("slosh_10s", "sloshing tank at 2 Hz for 10 s (dx = 1 cm), the paper's c0, sums "
+              "and kernel, no density diffusion", "sloshing",
               ("particles.dx=0.01", "time.end=10", "output.interval=0.05",
                "physics.sound_speed_factor=10", "physics.density_diffusion=0",
-               "time.scheme=predictor_corrector"),
+               "time.scheme=predictor_corrector", "physics.formulation=standard",
+               "physics.alpha=0.01", "particles.kernel=cubic_spline", "particles.h_factor=1.3"),
               quick=("particles.dx=0.02", "time.end=2"), fixed_walls=False),
     StiffCase("hump_2h", "hump twice the still depth (gravity wave)", "gravity_wave",
               ("fluid.0.hump_height=0.3", "particles.dx=0.005"),
