@@ -19,10 +19,10 @@
 #   seed paper's sums with density diffusion 0.1 (cubic spline, h = 1.3 dx):
 #   the particle-to-particle pressure noise 0.073 against 0.244 rho0 g h, the
 #   wall probes' noise (2 and 5 cm up the left wall) 0.17 and 0.22 against 0.24
-#   and 0.31, the largest density deviation 0.055 against 0.145, 22 817 steps
-#   against 36 011, CPU time 147 s against 123 s (each with another run
-#   beside it on this machine's two cores; scripts/probe_noise.py,
-#   scripts/results/probe_noise_sloshing.txt). At dx = 1 cm these settings run
+#   and 0.31, the largest density deviation 0.055 against 0.145
+#   (scripts/probe_noise.py, scripts/results/probe_noise_sloshing.txt). The
+#   cost, this file's 1 s at 2.5 mm on 2 ranks back to back: 22 314 steps in
+#   222.8 s against 35 079 in 183.5 s, 1.21 times (docs/performance.md). At dx = 1 cm these settings run
 #   the 2 Hz forcing to 5 s (largest density deviation 0.037) and give the
 #   free first mode at 0.559 Hz against linear theory's 0.586 (-4.5%: h is
 #   then depth / 7.5; the seed paper's sums gave 0.576); with dummy walls they

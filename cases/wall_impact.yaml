@@ -27,7 +27,7 @@
 # of the time; at dx = H / 120 0.033 and -3%, 95%. The impact itself is too
 # hard: a first-contact spike of 10 rho g H at this dx (3.0 at H / 120; the
 # band's peaks 1.77-2.00). Dummy walls (--set boundary.method=dummy) hit the
-# band's peak better (1.7-2.0) but read the pressure after the impact 30-38%
+# band's peak better (1.7-2.0) but read the pressure after the impact 33-38%
 # high, with a noise that does not fall below 0.06; at dx = H / 30 both are
 # coarse (docs/validation.md, "Wall loads", has every method at three dx).
 # The seed paper's sums:

@@ -49,13 +49,14 @@ def dam_break_front(path, width=0.3):
             "width": width, "gravity": par["gravity"]}
 
 
-def pressure_noise(path, t0, t1):
+def pressure_noise(path, t0, t1, h=None, kernel=None):
     """The mean over the snapshots in [t0, t1] of the fluid's particle-to-particle
-    pressure noise (:func:`parsph.analysis.pressure_noise`), relative to
-    rho0 g depth."""
+    pressure noise (:func:`parsph.analysis.pressure_noise`, with the run's h and
+    kernel unless given), relative to rho0 g depth."""
     par = read_attrs(path, "/parameters")
-    values = [analysis.pressure_noise(read_snapshot(path, k), float(par["h"]),
-                                      int(par["kernel"]))
+    h = float(par["h"]) if h is None else h
+    kernel = int(par["kernel"]) if kernel is None else kernel
+    values = [analysis.pressure_noise(read_snapshot(path, k), h, kernel)
               for k, t in enumerate(read_times(path)) if t0 - 1e-9 <= t <= t1 + 1e-9]
     if not values:
         return float("nan")
@@ -98,7 +99,7 @@ def probe_noise(path, t0, t1, window=None):
             out[name] = (math.nan, math.nan)
             continue
         tw, pw = t[keep], p[keep]
-        out[name] = (float(pw.mean()), float(np.std(pw - running_mean(tw, pw, window))))
+        out[name] = (float(pw.mean()), noise_about_running_mean(tw, pw, window))
     return out
 
 
@@ -328,6 +329,12 @@ def running_mean(t: np.ndarray, p: np.ndarray, width: float) -> np.ndarray:
     return (c[hi] - c[lo]) / (hi - lo)
 
 
+def noise_about_running_mean(t: np.ndarray, p: np.ndarray, width: float) -> float:
+    """The std of p minus its running mean over ``width`` (:func:`running_mean`):
+    the part of a probe's reading that does not follow the flow."""
+    return float(np.std(p - running_mean(t, p, width)))
+
+
 def band_timing(band: dict) -> dict:
     """The spread of the experiment's impact at sensor 2: the band's earliest
     arrival (its 97.5% curve first at half the median peak) and latest (its
@@ -375,13 +382,13 @@ def wall_impact(path) -> dict:
     window = wet & (t >= PLATEAU[0]) & (t <= PLATEAU[1])
     if window.sum() > 2:
         tw, pw = t[window], p2[window]
-        mean = running_mean(tw, pw, NOISE_WINDOW)
+        mean = running_mean(tw, pw, NOISE_WINDOW)   # (the noise below is about it)
         low = np.interp(tw, band["t"], band["low"])
         high = np.interp(tw, band["t"], band["high"])
         out["plateau"] = float(pw.mean())
         out["band_plateau"] = float(np.interp(tw, band["t"], band["median"]).mean())
         out["inside_share"] = float(((mean >= low) & (mean <= high)).mean())
-        out["noise"] = float(np.std(pw - mean))
+        out["noise"] = noise_about_running_mean(tw, pw, NOISE_WINDOW)
     else:
         out["plateau"] = out["band_plateau"] = out["inside_share"] = out["noise"] = math.nan
     for name, (tc, pc) in lobovsky_curves().items():
@@ -415,4 +422,3 @@ def wall_impact_errors(path):
              "peak_outside": outside},
             {"arrival": r["arrival"], "peak": r["peak"], "plateau": r["plateau"],
              "inside_share": r["inside_share"]})
-

@@ -21,26 +21,21 @@ import math
 import sys
 from pathlib import Path
 
-import numpy as np
 
 ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
 
-from parsph.analysis import pressure_noise  # noqa: E402
-from parsph.io import read_attrs, read_snapshot, read_times  # noqa: E402
+from parsph.io import read_attrs  # noqa: E402
 from parsph.kernels.smoothing import CUBIC_SPLINE  # noqa: E402
-from parsph.measure import probe_noise, settings_label  # noqa: E402
+from parsph.measure import pressure_noise, probe_noise, settings_label  # noqa: E402
 
 
 def field_noise(path, t0, t1) -> float:
-    """The mean over the snapshots in [t0, t1] of the field's particle-to-particle
-    pressure noise (yardstick: cubic spline, h = 1.3 dx), in rho0 g depth."""
-    par = read_attrs(path, "parameters")
-    h = 1.3 * float(par["dx"])
-    values = [pressure_noise(read_snapshot(path, k), h, CUBIC_SPLINE)
-              for k, t in enumerate(read_times(path)) if t0 - 1e-9 <= t <= t1 + 1e-9]
-    scale = float(par["rho0"]) * float(par["gravity"]) * float(par["depth"])
-    return float(np.mean(values)) / scale if values else math.nan
+    """The field's particle-to-particle pressure noise over the snapshots in
+    [t0, t1], in rho0 g depth, with one yardstick for every run (cubic spline,
+    h = 1.3 dx)."""
+    dx = float(read_attrs(path, "parameters")["dx"])
+    return pressure_noise(path, t0, t1, h=1.3 * dx, kernel=CUBIC_SPLINE)
 
 
 def main(argv=None) -> int:

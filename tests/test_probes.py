@@ -134,13 +134,13 @@ def test_plot_probes_script(tmp_path):
 
 
 def test_probes_ride_with_a_moving_wall(tmp_path):
-    # the sloshing tank (dummy walls, the option for loads) pushed 2 cm to the
+    # the sloshing tank (dummy walls, the case's Riemann sums) pushed 2 cm to the
     # right (0.1 m/s for 0.2 s), then at rest: probes given the tank's motion
     # are where the tank has them. Over t = 1-3 s (a bit over one period of the
     # first mode, which is antisymmetric and leaves the mean depth at each wall
     # alone) the riding floor probe at the centre and the riding probe on the
     # left wall 5 cm up read the hydrostatic pressure of the 0.15 m deep water,
-    # within 3% (measured: +1.2%, +0.7%); the same wall probe left where the
+    # within 3% (measured: +0.2%, -0.6%); the same wall probe left where the
     # wall started reads the water at first and none once the wall moved away
     out = run(tmp_path, "tank", "sloshing", "particles.dx=0.01", "time.end=3",
               "output.interval=0.5", "motions.tank.kind=constant",
@@ -256,3 +256,9 @@ def test_wall_impact_against_the_experiments_band(tmp_path):
     for name in ("S1", "S2", "S3"):
         assert np.isfinite(r[name][after]).mean() > 0.9, name
     assert np.isfinite(r["F"][after]).all() and (r["F"][after, 0] >= -1.0).mean() > 0.95
+    # scripts/probe_noise.py's measure over the same window, in seconds, is this one
+    from parsph.measure import PLATEAU, probe_noise
+    to_seconds = math.sqrt(0.3 / 9.81)
+    mean, noise = probe_noise(out, PLATEAU[0] * to_seconds, PLATEAU[1] * to_seconds)["S2"]
+    assert mean == pytest.approx(r["plateau"], rel=0.02)
+    assert noise == pytest.approx(r["noise"], rel=0.05)

@@ -62,6 +62,7 @@ def reference(own, other, pos_i, vel_i, pos_j, vel_j, g, kern, normal=None, no_t
     ``no_tension``: only a positive P_i in P*."""
     dim = pos_i.shape[1]
     drho, acc = np.zeros(len(own)), np.zeros((len(own), dim))
+    capped = 0   # pairs whose damping speed beta is the sound speed (the limiter's cap)
     for i in range(len(own)):
         rho_i, p_i, c_i = own[i, RHO], own[i, P_RHO2] * own[i, RHO] ** 2, own[i, SOUND]
         # the pressure jump with the pressure as it is, P* with only a positive one
@@ -77,17 +78,20 @@ def reference(own, other, pos_i, vel_i, pos_j, vel_j, g, kern, normal=None, no_t
             e = -r_ij / r                       # from i towards j
             u_left, u_right = vel_i[i] @ e, vel_j[j] @ e
             rho_j, m_j = other[j, RHO], other[j, MASS]
+            if m_j == 0.0:
+                continue   # a dry dummy wall particle: no volume, no part in the sums
             p_j, c_j = other[j, P_RHO2] * rho_j ** 2, other[j, SOUND]
             rho_bar, c_bar = 0.5 * (rho_i + rho_j), 0.5 * (c_i + c_j)
             dp = p_jump - p_j - RHO0 * (np.asarray(g) @ r_ij)
             u_star = 0.5 * (u_left + u_right) + dp / (2.0 * rho_bar * c_bar)
             jump = u_left - u_right if normal is None else -2.0 * (vel_i[i] - vel_j[j]) @ normal[j]
             beta = min(ETA * max(jump, 0.0), c_bar)
+            capped += beta == c_bar
             p_star = 0.5 * (p_i + p_j) + 0.5 * rho_bar * beta * jump
             v_star = u_star * e + (0.5 * (vel_i[i] + vel_j[j]) - 0.5 * (u_left + u_right) * e)
             drho[i] += 2.0 * rho_i * m_j / rho_j * (vel_i[i] - v_star) @ grad
             acc[i] -= 2.0 * m_j * p_star / (rho_i * rho_j) * grad
-    return drho, acc
+    return drho, acc, capped
 
 
 def rates(own, other, count, table, kern, how=None, form=RIEMANN, eta=ETA, alpha=0.0):
@@ -103,19 +107,22 @@ def rates(own, other, count, table, kern, how=None, form=RIEMANN, eta=ETA, alpha
     return drho, acc
 
 
-def cloud(dim, n, seed, shift=0.0):
-    """A jittered lattice of n^D particles with random velocities and densities."""
+def cloud(dim, n, seed, shift=0.0, speed=0.5):
+    """A jittered lattice of n^D particles with random velocities (std ``speed``)
+    and densities."""
     rng = np.random.default_rng(seed)
     pos = lattice(n, DX, dim) + rng.uniform(-0.2, 0.2, (n ** dim, dim)) * DX
     pos[:, -1] += shift
-    vel = rng.normal(0.0, 0.5, pos.shape)
+    vel = rng.normal(0.0, speed, pos.shape)
     rho = RHO0 * (1.0 + rng.uniform(-0.01, 0.02, len(pos)))
     return pos, vel, rho, rho * DX ** dim
 
 
-@pytest.mark.parametrize("dim,kernel", [(2, CUBIC_SPLINE), (2, WENDLAND_C2), (3, WENDLAND_C2)])
-def test_fluid_pairs_are_the_riemann_solvers(dim, kernel):
-    pos, vel, rho, mass = cloud(dim, 7 if dim == 2 else 5, seed=dim + kernel)
+@pytest.mark.parametrize("dim,kernel,speed", [(2, CUBIC_SPLINE, 0.5), (2, WENDLAND_C2, 0.5),
+                                              (3, WENDLAND_C2, 0.5), (2, CUBIC_SPLINE, 5.0)])
+def test_fluid_pairs_are_the_riemann_solvers(dim, kernel, speed):
+    # at 5 m/s pairs close faster than c / eta: beta is capped at the sound speed
+    pos, vel, rho, mass = cloud(dim, 7 if dim == 2 else 5, seed=dim + kernel, speed=speed)
     state = packed(pos, vel, rho, mass)
     fluid = particle_set(pos, vel, rho, mass)
     count, table = neighbours(fluid, fluid, True)
@@ -123,7 +130,8 @@ def test_fluid_pairs_are_the_riemann_solvers(dim, kernel):
     g = (0.0,) * (dim - 1) + (-G,)
     # an artificial viscosity given to the loop is not used by this formulation
     drho, acc = rates(state, state, count, table, kern, alpha=0.5)
-    want_drho, want_acc = reference(state, state, pos, vel, pos, vel, g, kern)
+    want_drho, want_acc, capped = reference(state, state, pos, vel, pos, vel, g, kern)
+    assert (capped > 0) == (speed > 1.0)
     scale_rho, scale_acc = np.abs(want_drho).max(), np.abs(want_acc).max()
     np.testing.assert_allclose(drho, want_drho, rtol=0, atol=1e-12 * scale_rho)
     np.testing.assert_allclose(acc - np.array(g), want_acc, rtol=0, atol=1e-12 * scale_acc)
@@ -148,6 +156,9 @@ def test_wall_pairs_damp_the_approach_along_the_normal(dim):
     walls = particle_set(wall_pos, wall_vel, wall_rho, wall_mass, first_id=len(pos),
                          normal=normal)
     state, rows = packed(pos, vel, rho, mass), packed(wall_pos, wall_vel, wall_rho, wall_mass)
+    # dry dummy wall particles (above the water line) have no mass, density or pressure
+    dry = slice(0, 3)
+    rows[dry, MASS] = rows[dry, RHO] = rows[dry, P_RHO2] = 0.0
     count, table = neighbours(fluid, walls, False)
     assert (count[pos[:, -1] < 1.5 * DX] > 0).all()   # the first rows see the wall
     kern = smoothing(WENDLAND_C2, dim)
@@ -155,8 +166,9 @@ def test_wall_pairs_damp_the_approach_along_the_normal(dim):
     for no_tension in (False, True):
         drho, acc = rates(state, rows, count, table, kern,
                           PairMode(WALL_PAIRS, no_tension, walls.normal))
-        want_drho, want_acc = reference(state, rows, pos, vel, wall_pos, wall_vel, g, kern,
-                                        normal=normal, no_tension=no_tension)
+        want_drho, want_acc, _ = reference(state, rows, pos, vel, wall_pos, wall_vel, g, kern,
+                                           normal=normal, no_tension=no_tension)
+        assert np.isfinite(drho).all() and np.isfinite(acc).all()
         np.testing.assert_allclose(drho, want_drho, rtol=0,
                                    atol=1e-12 * np.abs(want_drho).max())
         np.testing.assert_allclose(acc, want_acc, rtol=0, atol=1e-12 * np.abs(want_acc).max())
@@ -170,18 +182,17 @@ def test_wall_pairs_damp_the_approach_along_the_normal(dim):
     np.testing.assert_array_equal(acc, acc_undamped)
 
 
-def hydrostatic_lattice(dim):
-    """A lattice 0.3 m deep at rest whose pressures are hydrostatic, rho0 g (0.3 - y)."""
-    n = 30
+def hydrostatic_lattice(dim, n):
+    """A lattice n dx deep at rest whose pressures are hydrostatic, rho0 g (n dx - y)."""
     pos = lattice(n, DX, dim)
     pressure = RHO0 * G * (n * DX - pos[:, -1])
     rho = RHO0 * (1.0 + 7.0 * pressure / (RHO0 * C0 * C0)) ** (1.0 / 7.0)
     return pos, rho
 
 
-@pytest.mark.parametrize("dim", [2])
-def test_still_water_is_left_alone_up_to_the_surface(dim):
-    pos, rho = hydrostatic_lattice(dim)
+@pytest.mark.parametrize("dim,n", [(2, 30), (3, 14)])
+def test_still_water_is_left_alone_up_to_the_surface(dim, n):
+    pos, rho = hydrostatic_lattice(dim, n)
     vel = np.zeros_like(pos)
     mass = rho * DX ** dim
     state = packed(pos, vel, rho, mass)
@@ -189,14 +200,14 @@ def test_still_water_is_left_alone_up_to_the_surface(dim):
     count, table = neighbours(fluid, fluid, True)
     drho, acc = rates(state, state, count, table, smoothing(CUBIC_SPLINE, dim))
     edge = SUPPORT * H
-    side = ((pos[:, :-1] > edge) & (pos[:, :-1] < 30 * DX - edge)).all(axis=1)
+    side = ((pos[:, :-1] > edge) & (pos[:, :-1] < n * DX - edge)).all(axis=1)
     # to the free surface, where the kernel is cut: the hydrostatic pressure
     # difference is not diffused (rounding only, against what one hydrostatic
     # pressure step would give: rho g dx / c0 per kernel gradient)
     scale = RHO0 * G * DX / C0 / H
     assert np.abs(drho[side & (pos[:, -1] > edge)]).max() < 1e-9 * scale
     # away from every edge the pressures balance gravity (the lattice's kernel sums)
-    inner = side & (pos[:, -1] > edge) & (pos[:, -1] < 30 * DX - edge)
+    inner = side & (pos[:, -1] > edge) & (pos[:, -1] < n * DX - edge)
     assert np.abs(acc[inner]).max() < 0.01 * G
 
 
@@ -228,6 +239,13 @@ def test_an_artificial_viscosity_with_the_riemann_solver_is_refused(key):
     with pytest.raises(CaseError, match=rf"^physics\.{key} = 0\.05: not used with "
                                         r"physics\.formulation = 'riemann'"):
         parse_case(case_with(**{key: 0.05}))
+
+
+def test_a_riemann_limiter_without_the_riemann_solver_is_refused():
+    assert parse_case(case_with(formulation="standard", riemann_limiter=3.0))
+    with pytest.raises(CaseError, match=r"^physics\.riemann_limiter = 10: used only with "
+                                        r"physics\.formulation = 'riemann'"):
+        parse_case(case_with(formulation="standard", riemann_limiter=10.0))
 
 
 def test_an_unknown_formulation_is_refused():

@@ -134,10 +134,11 @@ def test_sloshing_at_2hz_runs_5s(tmp_path_factory):
 
 def test_sloshing_defaults_hold_at_5mm_past_the_papers_stop(tmp_path):
     # the headline scene at dx = 5 mm with its defaults (c0 = 15 sqrt(2 g h),
-    # density diffusion 0.1, kick-drift-kick), on 2 ranks: with the paper's c0
-    # and no diffusion the guard stopped it at t = 1.54 s (1302 kg/m^3 where the
-    # waves collide mid-tank); the defaults ran to 5 s with at most 18.2%
-    # density deviation (15.5% with the predictor-corrector)
+    # the Riemann sums with h = 2 dx, kick-drift-kick), on 2 ranks: with the
+    # paper's c0, sums and no diffusion the guard stopped it at t = 1.54 s
+    # (1302 kg/m^3 where the waves collide mid-tank); the seed paper's sums with
+    # c0 = 15 and diffusion 0.1 ran to 5 s with at most 18.2% density deviation;
+    # the defaults reach 2 s at 5.5% (bounded at 10%)
     out = tmp_path / "sloshing.h5"
     r = launch.run(["-m", "parsph", CASES / "sloshing.yaml", "--output", out,
                     "--set", "particles.dx=0.005", "--set", "time.end=2.0",
@@ -145,4 +146,4 @@ def test_sloshing_defaults_hold_at_5mm_past_the_papers_stop(tmp_path):
     assert r.returncode == 0, r.stderr
     s = read_attrs(out, "summary")
     assert read_snapshot(out, -1)["time"] == pytest.approx(2.0)
-    assert s["largest_density_deviation"] < 0.2
+    assert s["largest_density_deviation"] < 0.1

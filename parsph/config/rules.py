@@ -172,10 +172,16 @@ def parse_case(data: dict) -> CaseConfig:
 def _check_formulation(case: CaseConfig) -> None:
     """The Riemann formulation has no artificial viscosity: an alpha or beta
     other than its default would be ignored, so it is refused (the defaults,
-    which every resolved case file states, are accepted and not used)."""
-    if case.physics.formulation != "riemann":
-        return
+    which every resolved case file states, are accepted and not used); the
+    standard one has no Riemann limiter, refused alike."""
     defaults = {f.name: f.default for f in dataclasses.fields(case.physics)}
+    if case.physics.formulation != "riemann":
+        eta = case.physics.riemann_limiter
+        if eta != defaults["riemann_limiter"]:
+            raise CaseError(f"physics.riemann_limiter = {eta:g}: used only with "
+                            f"physics.formulation = 'riemann' (this case has "
+                            f"{case.physics.formulation!r}); remove it or set the formulation")
+        return
     for key in ("alpha", "beta"):
         value = getattr(case.physics, key)
         if value not in (0.0, defaults[key]):

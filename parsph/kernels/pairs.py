@@ -43,7 +43,7 @@ and the sums
 
 V_j = m_j / rho_j: the Riemann solver's dissipation takes the place of the
 artificial viscosity (alpha, beta unused). In U*, as in the diffusion term
-below, the hydrostatic part of P_L - P_R (rho0 g . (r_i - r_j)) is taken out,
+above, the hydrostatic part of P_L - P_R (rho0 g . (r_i - r_j)) is taken out,
 so that still water is left alone where the kernel is cut (at the free
 surface); without it U* diffuses the hydrostatic pressure like the
 uncorrected delta-SPH term does. Wall particles in the sums (dummy, dynamic)
@@ -59,14 +59,18 @@ zero, gravity and diffusion are added) and wall particles that take part in
 the sums (``WALL_PAIRS``: dummy and dynamic walls, added to what is there),
 with the wall rows packed in the same layout (:mod:`parsph.kernels.state`).
 ``no_tension`` lets only a positive P_i / rho_i^2 of the fluid particle enter
-(a wall cannot pull water; dummy walls).
+(a wall cannot pull water; dummy walls); in the Riemann sums only a positive
+P_i enters P*, while the pressure jump in U* takes P_i as it is (clipped
+there, it raised the density of water in tension next to a wall: sensor 2's
+impact peak at H / 60 read 2.20 instead of 1.95).
 
 Each iteration writes only its own particle i < n_owned; neighbours (owned or
 halo copies) are read only.
 
 Two or three dimensions: D is the length of the gravity vector ``flow.g``;
-each D has its own compiled loop (:func:`_pair_loop`), with the z terms in
-only for D = 3. The kernel's normalisation for D is in ``kern.grad_norm``.
+each D and formulation has its own compiled loop (:func:`_variants`), with the
+z terms in only for D = 3 and the Riemann terms only in the Riemann loop. The
+kernel's normalisation for D is in ``kern.grad_norm``.
 """
 
 import math
@@ -85,7 +89,8 @@ WALL_PAIRS = 1
 STANDARD = 0
 RIEMANN = 1
 
-#: ``how.normal`` when the neighbours are not wall particles
+#: ``how.normal`` when the neighbours are not wall particles (never indexed:
+#: one empty array serves any D, numba's type being that of any (n, D) array)
 NO_NORMALS = np.zeros((0, 3))
 
 
@@ -230,7 +235,7 @@ def pair_rates(dim, formulation=STANDARD):
                         p_j = s[_PJ, a] * rhoj * rhoj
                         # P_L - P_R less its hydrostatic part rho0 g . (r_i - r_j)
                         dp = p_jump - p_j - rho0 * g_dot_r
-                        # (v_i - v*) . grad_i W = f r (U_R - U_L) / 2 - f r dp / (2 rho c)
+                        # (v_i - v*) . grad_i W = f r (U_R - U_L) / 2 + f r dp / (2 rho c)
                         # with (U_R - U_L) r = v_ij . r_ij; times 2 rho_i V_j (rho_i: below)
                         sum_rho += vol_j * f * (vdotr + r * dp / (rho_ij * c_ij))
                         # U_L - U_R, the pair's rate of approach (> 0: closing): along

@@ -60,9 +60,11 @@ Rates = namedtuple("Rates", "drho_dt acc mu_max")
 #: How :func:`parsph.kernels.pairs.pair_rates` treats the neighbour set:
 #: ``mode`` FLUID_PAIRS (the rates are set, gravity and diffusion included) or
 #: WALL_PAIRS (added to); ``no_tension`` lets only a positive P_i / rho_i^2 of the
-#: summing particle enter (a wall cannot pull water: dummy walls); ``normal``
-#: the neighbours' wall normals (n, D) when they are wall particles (the
-#: Riemann formulation's wall damping), else an empty (0, D) array.
+#: summing particle enter (a wall cannot pull water: dummy walls; in the
+#: Riemann sums it is P* that takes only a positive P_i, the pressure jump
+#: takes it as it is); ``normal`` the neighbours' wall normals (n, D) when they
+#: are wall particles (the Riemann formulation's wall damping), else an empty
+#: array (``pairs.NO_NORMALS``).
 PairMode = namedtuple("PairMode", "mode no_tension normal")
 
 #: The wall side of :func:`parsph.boundary.dummy.kernels.wall_state`, per wall entry

@@ -20,6 +20,7 @@ from ..base import LayeredWalls
 from . import kernels
 from .info import INFO
 
+
 class DummyWalls(LayeredWalls):
     #: the fluid's sums over its wall neighbours: only a positive P_i / rho_i^2 of
     #: the fluid particle enters (a wall cannot pull water)
