@@ -40,8 +40,13 @@ ROOT = Path(__file__).resolve().parent.parent
 SHORT = {
     "dam_break": ["particles.dx=0.02", "time.end=0.08", "output.interval=0.04"],
     "gravity_wave": ["particles.dx=0.02", "time.end=0.06", "output.interval=0.03"],
+    # with the seed paper's sums and kernel (the case's Riemann sums are in the
+    # wall-impact runs): the standard loop with moving walls
     "sloshing": ["particles.dx=0.02", "time.end=0.06", "output.interval=0.03",
-                 "probes.pressure=[{name: W1, at: [0.0, 0.05], motion: tank}]"],
+                 "probes.pressure=[{name: W1, at: [0.0, 0.05], motion: tank}]",
+                 "physics.formulation=standard", "particles.kernel=cubic_spline",
+                 "particles.h_factor=1.3"],
+    "wall_impact": ["particles.dx=0.02", "time.end=0.06", "output.interval=0.03"],
     "still_water": ["particles.dx=0.025", "time.end=0.06", "output.interval=0.03"],
     "wave_maker": ["particles.dx=0.01", "time.end=0.06", "output.interval=0.03"],
 }
