@@ -482,3 +482,38 @@ def wave_flume(path, paddle="paddle") -> dict:
         else:
             out.update(incident=math.nan, reflected=math.nan, reflection=math.nan)
     return out
+
+
+# --------------------------------------------------------------------------- standing wave
+
+def standing_wave(path, probe="A", start=0.5) -> dict:
+    """The standing wave's free decay (cases/standing_wave.yaml): the tank's
+    mode n = 2 (wavelength the tank's length l, the mean depth d the layer's
+    plus 2 / pi of its hump) read at ``probe`` from ``start`` on by the fit of a
+    damped cosine (:func:`parsph.waves.damped_oscillation`). Returns the period
+    and linear theory's (omega^2 = g k tanh(kd), Dean & Dalrymple 1991), the
+    amplitude's decay rate gamma (1/s), the loss per period 1 - e^(-gamma T)
+    and the loss per wavelength a progressive wave of the same k would have,
+    1 - e^(-gamma L / c_g), c_g the linear group velocity."""
+    from .restart import read_case
+    from .waves import damped_oscillation
+    case = read_case(path)
+    block = case["fluid"][0]
+    length = float(block["x"][1]) - float(block["x"][0])
+    depth = float(block["y"][1]) - float(block["y"][0]) + 2.0 / math.pi * float(
+        block.get("hump_height", 0.0))
+    g = float(read_attrs(path, "parameters")["gravity"])
+    k = 2.0 * math.pi / length
+    omega0 = math.sqrt(g * k * math.tanh(k * depth))
+    cg = 0.5 * (1.0 + 2.0 * k * depth / math.sinh(2.0 * k * depth)) * omega0 / k
+    probes = read_probes(path)
+    t, eta = probes["time"], probes[probe]
+    use = (t >= start) & np.isfinite(eta)
+    omega, rate, amplitude, mean, rms = damped_oscillation(t[use], eta[use], omega0)
+    period, period0 = 2.0 * math.pi / omega, 2.0 * math.pi / omega0
+    omega, rate, period = float(omega), float(rate), float(period)
+    return dict(length=length, depth=depth, kd=k * depth, period=period, period_theory=period0,
+                period_error=period / period0 - 1.0, rate=rate, amplitude=amplitude,
+                loss_per_period=1.0 - math.exp(-rate * period),
+                loss_per_wavelength=1.0 - math.exp(-rate * length / cg), misfit=rms,
+                end=float(t[use][-1]))

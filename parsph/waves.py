@@ -86,3 +86,31 @@ def decay_per_wavelength(x: np.ndarray, heights: np.ndarray, wavelength: float) 
     ok = np.isfinite(heights) & (heights > 0.0)
     slope = np.polyfit(x[ok], np.log(heights[ok]), 1)[0]
     return float(1.0 - math.exp(slope * wavelength))
+
+
+def damped_oscillation(t: np.ndarray, eta: np.ndarray, omega_guess: float,
+                       rate_max: float = 1.0):
+    """Fit eta = m + e^(-gamma t) (a cos(omega t) + b sin(omega t)) to a record in
+    the least-squares sense: for each (omega, gamma) on a grid (omega within 30%
+    of ``omega_guess``, gamma from -0.1 rate_max to rate_max, 1/s) m, a, b are
+    linear; the best pair is refined on grids 20 times finer, twice. Returns
+    (omega, gamma, amplitude sqrt(a^2 + b^2) at t[0], mean m, rms misfit);
+    t is counted from t[0]."""
+    t = np.asarray(t, float) - float(t[0])
+    eta = np.asarray(eta, float)
+
+    def misfit(omega, gamma):
+        e = np.exp(-gamma * t)
+        basis = np.stack([np.ones_like(t), e * np.cos(omega * t), e * np.sin(omega * t)], 1)
+        c = np.linalg.lstsq(basis, eta, rcond=None)[0]
+        return float(np.sum((basis @ c - eta) ** 2)), c
+
+    w_lo, w_hi = 0.7 * omega_guess, 1.3 * omega_guess
+    g_lo, g_hi = -0.1 * rate_max, rate_max
+    for _ in range(3):
+        omegas, gammas = np.linspace(w_lo, w_hi, 41), np.linspace(g_lo, g_hi, 41)
+        r, omega, gamma = min((misfit(w, g)[0], w, g) for w in omegas for g in gammas)
+        dw, dg = omegas[1] - omegas[0], gammas[1] - gammas[0]
+        w_lo, w_hi, g_lo, g_hi = omega - dw, omega + dw, gamma - dg, gamma + dg
+    r, c = misfit(omega, gamma)
+    return omega, gamma, float(math.hypot(c[1], c[2])), float(c[0]), math.sqrt(r / len(t))

@@ -129,3 +129,22 @@ def test_the_wave_flume_against_theory(tmp_path):
         assert s["mass_final"] == pytest.approx(s["mass_initial"], rel=1e-12)
         assert s["removed"] == 0
         assert s["damped_energy"] > 0.0
+
+
+@pytest.mark.slow
+def test_the_standing_wave_keeps_the_period_of_linear_theory(tmp_path):
+    """cases/standing_wave.yaml at its dx (2 cm) for 6 s: the mode's period
+    within 2% of linear theory's 1.399 s (measured -1.2% at 2 cm, -1.4% at 1 cm
+    over 14 s; at kd = 1.05 the standing wave's second-order frequency
+    correction of Tadjbakhsh & Keller 1960 nearly vanishes), and the fit reads
+    the record (misfit below a tenth of the amplitude). The decay rate is
+    measured, not bounded (docs/validation.md, "Standing wave")."""
+    from parsph.measure import standing_wave
+    out = tmp_path / "standing.h5"
+    case = load_case(CASES / "standing_wave.yaml", ["time.end=6.0", "output.interval=6.0"])
+    from parsph.simulation import Simulation
+    Simulation(case, output=out, log=lambda *a, **k: None).run()
+    m = standing_wave(out)
+    assert m["period"] == pytest.approx(m["period_theory"], rel=0.02)
+    assert m["misfit"] < 0.1 * m["amplitude"]
+    assert 0.0 < m["rate"]
