@@ -9,9 +9,13 @@
 #   python scripts/energy_terms.py cases/standing_wave.yaml
 #
 # What it measures is the scheme's dissipation of a gravity wave in the
-# flume's depth and wavelength (cases/wave_flume.yaml): the decay rate of the
-# mode's amplitude at A, its period against linear theory (docs/validation.md,
-# "Standing wave"), and where the energy goes (scripts/energy_terms.py).
+# flume's depth and wavelength, with the flume's settings (cases/wave_flume.yaml):
+# the decay rate of the mode's amplitude at A, its period against linear
+# theory (docs/validation.md, "Standing wave"), and where the energy goes
+# (scripts/energy_terms.py). With the cubic spline at h = 1.3 dx, alpha 0.01
+# and dummy walls (--set particles.kernel=cubic_spline --set
+# particles.h_factor=1.3 --set physics.alpha=0.01 --set boundary.method=dummy)
+# it loses 23% of its amplitude per period.
 name: standing_wave
 time:
   end: 14.0
@@ -19,11 +23,13 @@ time:
   scheme: kick_drift_kick
 particles:
   dx: 0.02
+  kernel: wendland_c2
+  h_factor: 2.0
 physics:
-  alpha: 0.01
+  alpha: 0.0
   density_diffusion: 0.1
 boundary:
-  method: dummy
+  method: dynamic
 walls:
   - {name: floor, start: [0.0, 0.0], end: [2.39, 0.0]}
   - {name: left wall, start: [0.0, 0.0], end: [0.0, 0.7]}

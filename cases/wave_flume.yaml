@@ -11,6 +11,14 @@
 #
 # The paddle's stroke is linear wavemaker theory's (Biesel's transfer function)
 # with Madsen's (1971) second-order correction, started over two periods.
+#
+# The Wendland kernel at h = 2 dx, no artificial viscosity: with the cubic
+# spline at h = 1.3 dx the particles pair up (the median distance to the
+# nearest neighbour falls to 0.45 dx within 3 s) and the viscosity that keeps
+# that jitter down took a fifth of the wave's height per wavelength (G1 -6.6%,
+# 19.7% per L); here 0.7% per L and G1 -0.4% (docs/validation.md, "Wave
+# flume"). Dynamic walls: dummy walls let a particle of the run-up through the
+# wall of the standing wave with these settings (cases/standing_wave.yaml).
 name: wave_flume
 time:
   end: 15.0
@@ -18,11 +26,13 @@ time:
   scheme: kick_drift_kick
 particles:
   dx: 0.02
+  kernel: wendland_c2
+  h_factor: 2.0
 physics:
-  alpha: 0.01
+  alpha: 0.0
   density_diffusion: 0.1
 boundary:
-  method: dummy
+  method: dynamic
 walls:
   # the bed runs on behind the paddle, which swings 4 cm either way of x = 0;
   # listed first, its layers fill the corner (where two walls' layers meet the

@@ -210,12 +210,14 @@ def thomas(sub, diag, sup, rhs):
     return x
 
 
-def read_table(path, dim: int):
+def read_table(path, dim: int, angle: bool = False):
     """(times (n,), displacements (n, D)) of a motion file: comma-separated
-    rows of time (s) and D displacement components (m); blank lines and
+    rows of time (s) and D displacement components (m), or with ``angle``
+    time and one angle (degrees: a turning motion's file); blank lines and
     lines starting with '#' are skipped, and a first row that is not numbers
     is a header. Raises ValueError saying what is wrong (the caller names
     the key)."""
+    columns = 1 if angle else dim
     rows = []
     with open(path) as f:
         lines = f.read().splitlines()
@@ -230,7 +232,10 @@ def read_table(path, dim: int):
             if not rows and all(c and not _is_number(c) for c in cells):
                 continue   # a header
             raise ValueError(f"not a table of numbers: line {number} is {text_[:60]!r}")
-        if len(values) != 1 + dim:
+        if len(values) != 1 + columns and angle:
+            raise ValueError(f"line {number} has {len(values)} columns; a turning motion's "
+                             "file (one with a pivot) needs 2: time and the angle in degrees")
+        if len(values) != 1 + columns:
             raise ValueError(f"line {number} has {len(values)} columns; a {dim}D case needs "
                              f"{1 + dim} (time, then the displacement's {dim} components)")
         if not all(math.isfinite(v) for v in values):
@@ -459,6 +464,27 @@ class FlapWaves(RotationMotion):
         return self.omega * 0.5 * self.stroke / self.depth * (1.0 + extra) * self.reach
 
 
+class TableRotation(RotationMotion):
+    """A turn about ``pivot`` by the angle of a motion file (degrees against
+    time, counter-clockwise positive), interpolated as :class:`TableMotion`
+    interpolates a displacement (the not-a-knot cubic spline, counted from its
+    value at t = 0, its derivatives the angular velocity and acceleration): a
+    tank's roll recorded in the laboratory."""
+
+    def __init__(self, times, angles_deg, pivot, reach: float):
+        super().__init__(0.0, 1.0, 0.0, pivot, reach)
+        self.table = TableMotion(times, np.radians(np.asarray(angles_deg, dtype=float)))
+
+    def angles(self, t: float):
+        s, v, a = self.table._evaluate(t)
+        return float(s[0] - self.table.zero[0]), float(v[0]), float(a[0])
+
+    @property
+    def top_speed(self) -> float:
+        """The spline's largest angular speed times the reach, m/s."""
+        return self.table.top_speed * self.reach
+
+
 def make_motion(cfg, gravity: float, reach: float = 0.0):
     """A motion object from its validated case section (``gravity`` for the
     dispersion relation of a wave paddle, ``reach`` the largest distance from
@@ -467,6 +493,9 @@ def make_motion(cfg, gravity: float, reach: float = 0.0):
         return RotationMotion(cfg.angle, cfg.frequency, cfg.ramp, cfg.pivot, reach)
     if cfg.kind == "constant":
         return ConstantMotion(cfg.velocity, cfg.start, cfg.duration, cfg.ramp)
+    if cfg.kind == "file" and cfg.pivot is not None:
+        return TableRotation(*read_table(cfg.file, len(cfg.velocity), angle=True), cfg.pivot,
+                             reach)
     if cfg.kind == "file":
         return TableMotion(*read_table(cfg.file, len(cfg.velocity)))
     if cfg.kind == "waves" and cfg.paddle == "flap":

@@ -21,7 +21,11 @@ from parsph.energy_terms import TERMS, EnergyTerms
 from parsph.simulation import Simulation
 from parsph.waves import damped_oscillation
 
-COARSE = ["particles.dx=0.04", "output.interval=10"]
+#: the standing wave at 4 cm with every term on: the cubic spline at h = 1.3 dx,
+#: Monaghan's viscosity, density diffusion and dummy walls
+COARSE = ["particles.dx=0.04", "output.interval=10", "particles.kernel=cubic_spline",
+          "particles.h_factor=1.3", "physics.alpha=0.01", "physics.density_diffusion=0.1",
+          "boundary.method=dummy"]
 
 
 def run(tmp_path, sets, every=1, with_terms=True, name="run"):

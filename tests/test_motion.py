@@ -321,6 +321,52 @@ def test_a_rotation_turns_points_about_its_pivot_with_consistent_derivatives():
     assert fastest <= m.top_speed
 
 
+ROLL_TABLE = CASES.parent / "tests" / "data" / "roll_8deg_2hz.csv"
+
+
+def test_a_file_of_angles_turns_as_the_sine_it_samples(tmp_path):
+    """A motion file with a pivot holds angles: the tank rolled by the file of
+    8 sin(2 pi 2 t) degrees sampled every 2 ms turns as the rotation of that
+    sine; in the interior the spline's errors (O(dt^4), O(dt^3), O(dt^2)) are
+    within 1e-9 rad, 1e-5 rad/s and 5e-3 rad/s^2 (bounds 5/384, 1/24 and 1/12
+    dt^k max |theta|, theta = 0.14 (4 pi)^4 rad/s^4: 7e-10, 1.1e-6 and
+    1.2e-3), and the walls are placed and moved alike."""
+    from parsph.geometry import wall_lines
+    from parsph.motion import RotationMotion, TableRotation, make_motion
+    sets = ["motions.tank.kind=file", f"motions.tank.file={ROLL_TABLE}",
+            "motions.tank.pivot=[0.5,0.0]", "time.end=1.0"]
+    case = load_case(CASES / "sloshing.yaml", sets)
+    m = make_motion(case.motions["tank"], 9.81, reach=0.8)
+    assert isinstance(m, TableRotation) and m.rotates
+    sine = RotationMotion(8.0, 2.0, 0.0, [0.5, 0.0], 0.8)
+    pts = np.array([[0.0, 0.0], [0.0, 0.5], [1.0, 0.5]])
+    for t in np.linspace(0.05, 1.1, 37):
+        got, want = m.angles(t), sine.angles(t)
+        assert got[0] == pytest.approx(want[0], abs=1e-9)
+        assert got[1] == pytest.approx(want[1], abs=1e-5)
+        assert got[2] == pytest.approx(want[2], abs=5e-3)
+        np.testing.assert_allclose(m.place(pts, t), sine.place(pts, t), atol=1e-9)
+        np.testing.assert_allclose(m.point_velocity(pts, t), sine.point_velocity(pts, t),
+                                   atol=1e-5)
+    assert m.top_speed == pytest.approx(sine.top_speed, rel=1e-3)
+    assert wall_lines(case).any_turning
+
+
+def test_a_file_of_angles_with_a_wrong_table_is_refused(tmp_path):
+    bad = tmp_path / "roll.csv"
+    bad.write_text("t,x,y\n" + "".join(f"{0.1 * k},{k},0\n" for k in range(12)))
+    with pytest.raises(CaseError) as err:
+        load_case(CASES / "sloshing.yaml", ["motions.tank.kind=file", f"motions.tank.file={bad}",
+                                            "motions.tank.pivot=[0.5,0.0]", "time.end=1.0"])
+    assert "motions.tank.file" in str(err.value)
+    assert "needs 2: time and the angle in degrees" in str(err.value)
+    with pytest.raises(CaseError) as err:
+        load_case(CASES / "sloshing_3d.yaml", ["motions.tank.kind=file",
+                                               f"motions.tank.file={ROLL_TABLE}",
+                                               "motions.tank.pivot=[0.5,0.1,0.0]"])
+    assert "2D only" in str(err.value)
+
+
 def test_a_rotation_needs_a_pivot_and_two_dimensions():
     base = ["motions.tank.kind=rotation", "motions.tank.angle=3"]
     with pytest.raises(CaseError) as err:

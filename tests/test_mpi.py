@@ -152,13 +152,17 @@ def test_rolling_tank_bitwise(tmp_path, method):
 
 
 @pytest.mark.parametrize("method", ["lennard_jones", "dummy", "dynamic"])
-def test_walls_moved_by_a_motion_file_bitwise(tmp_path, method):
-    # every rank reads the file and evaluates the spline alike
-    table = CASES.parent / "tests" / "data" / "sloshing_sine_2hz.csv"
+@pytest.mark.parametrize("table, turning", [("sloshing_sine_2hz.csv", []),
+                                            ("roll_8deg_2hz.csv", ["motions.tank.pivot=[0.5,0.0]"])],
+                         ids=["displacement", "angles"])
+def test_walls_moved_by_a_motion_file_bitwise(tmp_path, method, table, turning):
+    # every rank reads the file and evaluates the spline alike (a file of
+    # angles, with a pivot, turns the walls)
+    table = CASES.parent / "tests" / "data" / table
     serial, parallel, _ = run_both(tmp_path, CASES / "sloshing.yaml", "particles.dx=0.02",
                                    "time.end=0.15", "output.interval=0.05",
                                    f"boundary.method={method}", "motions.tank.kind=file",
-                                   f"motions.tank.file={table}")
+                                   f"motions.tank.file={table}", *turning)
     assert_identical(serial, parallel)
 
 

@@ -23,6 +23,7 @@ from parsph.io import read_snapshot, read_times, snapshot_names
 DAM = CASES / "dam_break.yaml"
 QUICK = ["particles.dx=0.02", "output.interval=0.05"]
 MOTION_TABLE = CASES.parent / "tests" / "data" / "sloshing_sine_2hz.csv"
+ROLL_TABLE = CASES.parent / "tests" / "data" / "roll_8deg_2hz.csv"
 needs_mpirun = pytest.mark.skipif(shutil.which("mpirun") is None, reason="no mpirun")
 
 
@@ -101,6 +102,9 @@ def test_restart_from_an_output_time_is_bitwise(tmp_path, uninterrupted):
     (2, 1, "sloshing", ["motions.tank.kind=rotation", "motions.tank.angle=8",
                         "motions.tank.frequency=2", "motions.tank.pivot=[0.5,0.0]",
                         "boundary.method=dynamic"]),
+    # a roll read from a file of angles
+    (1, 2, "sloshing", ["motions.tank.kind=file", f"motions.tank.file={ROLL_TABLE}",
+                        "motions.tank.pivot=[0.5,0.0]", "boundary.method=dummy"]),
     # a wave paddle and a damping zone, whose energy so far the restart carries on
     (1, 2, "wave_flume", ["particles.dx=0.04", "damping.0.start=1.0", "damping.0.end=3.0"]),
 ])

@@ -103,13 +103,13 @@ def test_a_bad_damping_zone_is_refused_naming_it(zone, words):
 @pytest.mark.mpi
 def test_the_wave_flume_against_theory(tmp_path):
     """cases/wave_flume.yaml as it is (dx = 2 cm, H / dx = 4) on 2 ranks: the
-    period at every gauge within 0.5% of the paddle's (measured within 0.4%),
-    the height at G1, a metre from the paddle, within 10% of H (measured -6.6%:
-    the paddle makes H within 2.4% when the fitted decay is carried back to it,
-    and the water loses 20% of the height per wavelength at this dx), the
-    reflection of the damping zone below 10% (measured 2.1%), the decay per
-    wavelength below 25% (measured 19.7%; 25% at dx = 4 cm), no water lost, and
-    the energy the zone took out counted."""
+    period at every gauge within 1.5% of the paddle's (measured within 1.0%:
+    at G6 the steady train lasts three waves, whose crossings jitter), the
+    height at G1 and G2 within 5% and 8% of H (measured -0.4% and -5.6%),
+    the reflection of the damping zone below 10% (measured 3.4%), the decay
+    per wavelength below 5% (measured 0.7%; 5.0% at dx = 4 cm; 19.7% with the
+    cubic spline and alpha 0.01), no water lost, and the energy the zone took
+    out counted."""
     if shutil.which("mpirun") is None:
         pytest.skip("no mpirun")
     out = tmp_path / "flume.h5"
@@ -118,11 +118,12 @@ def test_the_wave_flume_against_theory(tmp_path):
     assert r.returncode == 0, r.stderr
     m = wave_flume(out)
     for name, g in m["gauges"].items():
-        assert g["period"] == pytest.approx(T, rel=0.005), name
+        assert g["period"] == pytest.approx(T, rel=0.015), name
         assert g["waves"] >= 2, name   # G6: the train is there for 3.4 periods
-    assert m["gauges"]["G1"]["height"] == pytest.approx(H, rel=0.10)
+    assert m["gauges"]["G1"]["height"] == pytest.approx(H, rel=0.05)
+    assert m["gauges"]["G2"]["height"] == pytest.approx(H, rel=0.08)
     assert m["reflection"] < 0.10
-    assert 0.0 < m["decay_per_wavelength"] < 0.25
+    assert m["decay_per_wavelength"] < 0.05
     with h5py.File(out, "r") as f:
         s = f["summary"].attrs
         # (the sum over the particles in another order: equal to round-off)
@@ -133,12 +134,16 @@ def test_the_wave_flume_against_theory(tmp_path):
 
 @pytest.mark.slow
 def test_the_standing_wave_keeps_the_period_of_linear_theory(tmp_path):
-    """cases/standing_wave.yaml at its dx (2 cm) for 6 s: the mode's period
-    within 2% of linear theory's 1.399 s (measured -1.2% at 2 cm, -1.4% at 1 cm
-    over 14 s; at kd = 1.05 the standing wave's second-order frequency
-    correction of Tadjbakhsh & Keller 1960 nearly vanishes), and the fit reads
-    the record (misfit below a tenth of the amplitude). The decay rate is
-    measured, not bounded (docs/validation.md, "Standing wave")."""
+    """cases/standing_wave.yaml as it is (dx = 2 cm) for 6 s: the mode's period
+    within 2% of linear theory's 1.399 s (measured -1.5% over 14 s; at kd =
+    1.05 the standing wave's second-order frequency correction of Tadjbakhsh &
+    Keller 1960 nearly vanishes), the fit reads the record (misfit below a
+    quarter of the amplitude: measured 15% over 6 s, the hump's other modes and
+    the particles' jitter, undamped without artificial viscosity, left in it),
+    and the wave keeps its energy: inviscid theory
+    has no decay, the bound is 10% of the amplitude per wavelength of a
+    progressive wave (measured 3.6% over 14 s; the cubic spline with alpha
+    0.01 loses 29.6%, docs/validation.md, "Standing wave")."""
     from parsph.measure import standing_wave
     out = tmp_path / "standing.h5"
     case = load_case(CASES / "standing_wave.yaml", ["time.end=6.0", "output.interval=6.0"])
@@ -146,5 +151,5 @@ def test_the_standing_wave_keeps_the_period_of_linear_theory(tmp_path):
     Simulation(case, output=out, log=lambda *a, **k: None).run()
     m = standing_wave(out)
     assert m["period"] == pytest.approx(m["period_theory"], rel=0.02)
-    assert m["misfit"] < 0.1 * m["amplitude"]
-    assert 0.0 < m["rate"]
+    assert m["misfit"] < 0.25 * m["amplitude"]
+    assert m["loss_per_wavelength"] < 0.10

@@ -50,7 +50,8 @@ def _check_dimension(case: CaseConfig, dim: int) -> None:
         vectors += [(f"motions.{name}.velocity", m.velocity),
                     (f"motions.{name}.amplitude", m.amplitude),
                     (f"motions.{name}.pivot", m.pivot)]
-        turns = m.kind == "rotation" or (m.kind == "waves" and m.paddle == "flap")
+        turns = (m.kind == "rotation" or (m.kind == "waves" and m.paddle == "flap")
+                 or (m.kind == "file" and m.pivot is not None))
         if m.kind == "waves" and m.paddle == "flap" and m.order != 1:
             raise CaseError(f"motions.{name}.order = {m.order}: a flap paddle is first order "
                             "only (the second-order correction is for the piston)")
@@ -221,7 +222,7 @@ def _check_motions(case: CaseConfig) -> None:
                 raise CaseError(f"{key}.file: missing; kind 'file' needs a CSV table of time "
                                 "and displacement")
             try:
-                times, _ = read_table(m.file, case.dim)
+                times, _ = read_table(m.file, case.dim, angle=m.pivot is not None)
             except FileNotFoundError:
                 raise CaseError(f"{key}.file = {m.file!r}: no such file") from None
             except (OSError, UnicodeDecodeError) as err:

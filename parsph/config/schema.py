@@ -160,15 +160,16 @@ class MotionConfig:
     frequency: float = number(1.0, "sine, rotation: frequency f, Hz", gt=0.0)
     angle: float = number(0.0, "rotation: the amplitude of the angle, degrees (counter-"
                           "clockwise positive)")
-    pivot: typing.Optional[tuple] = point(None, "rotation, a flap paddle: the point [x, y] "
-                                          "it turns about, m", optional=True)
+    pivot: typing.Optional[tuple] = point(None, "rotation, a flap paddle, a file of angles: "
+                                          "the point [x, y] it turns about, m", optional=True)
     ramp: float = number(0.0, "sine, rotation: the amplitude grows linearly over this time; "
                          "constant: "
                          "the velocity does (a smooth start instead of an impulsive one); "
                          "waves: the stroke grows as (1 - cos(pi t / ramp)) / 2, s; 0 = off",
                          ge=0.0)
     file: str = text("", "file: a CSV table of time (s) and the displacement's D components "
-                     "(m), from t <= 0 to at least time.end; a path relative to the case file; "
+                     "(m), or, with a pivot, of time and the angle (degrees, counter-clockwise; "
+                     "2D), from t <= 0 to at least time.end; a path relative to the case file; "
                      "interpolated by a cubic spline, whose derivatives are the velocity and "
                      "acceleration")
     paddle: str = text("piston", "waves: the paddle ('piston': the wall moves along x as a "
