@@ -64,7 +64,9 @@ class EnergyTerms(Hook):
         """Each term's power now, W, summed over the ranks."""
         run = self.run
         ev, fluid = run.evaluator, run.fluid
-        kept = [a.copy() for a in (ev.drho_dt, ev.acc, ev.mu_max, ev.state, ev.pressure)]
+        # what the loop reads of the last evaluation, put back afterwards
+        carried = (ev.drho_dt, ev.acc, ev.mu_max, ev.state, ev.pressure)
+        kept = [a.copy() for a in carried]
         damping_power = ev.damping_power
         n = fluid.n_owned
         m, v = fluid.mass[:n], fluid.vel[:n]
@@ -87,7 +89,7 @@ class EnergyTerms(Hook):
         finally:
             ev.visc, ev.flow, ev.boundary, ev.damping = visc0, flow0, boundary0, damping0
             ev.damping_power = damping_power
-            for a, b in zip((ev.drho_dt, ev.acc, ev.mu_max, ev.state, ev.pressure), kept):
+            for a, b in zip(carried, kept):
                 a[...] = b
         local = np.array([power[k] - power[k + 1] for k in range(len(TERMS) - 1)] + [power[-1]])
         total = run.comm.allreduce(local)

@@ -437,8 +437,8 @@ def wave_flume(path, paddle="paddle") -> dict:
     second-order Stokes crest and trough."""
     from .restart import read_case
     from .motion import wave_number
-    from .waves import (decay_per_wavelength, incident_reflected, stokes_second_amplitude,
-                        whole_periods, zero_up_crossing)
+    from .waves import (decay_per_wavelength, group_velocity, incident_reflected,
+                        stokes_second_amplitude, whole_periods, zero_up_crossing)
     case = read_case(path)
     m = case["motions"][paddle]
     H, T, d = float(m["height"]), float(m["period"]), float(m["depth"])
@@ -446,7 +446,7 @@ def wave_flume(path, paddle="paddle") -> dict:
     g = float(read_attrs(path, "parameters")["gravity"])
     k = wave_number(2 * math.pi / T, d, g)
     L = 2 * math.pi / k
-    cg = 0.5 * (1 + 2 * k * d / math.sinh(2 * k * d)) * L / T
+    cg = group_velocity(k, d, L / T)
     a2 = stokes_second_amplitude(H, k, d)
     probes = read_probes(path)
     t = probes["time"]
@@ -496,7 +496,7 @@ def standing_wave(path, probe="A", start=0.5) -> dict:
     and the loss per wavelength a progressive wave of the same k would have,
     1 - e^(-gamma L / c_g), c_g the linear group velocity."""
     from .restart import read_case
-    from .waves import damped_oscillation
+    from .waves import damped_oscillation, group_velocity
     case = read_case(path)
     block = case["fluid"][0]
     length = float(block["x"][1]) - float(block["x"][0])
@@ -505,13 +505,12 @@ def standing_wave(path, probe="A", start=0.5) -> dict:
     g = float(read_attrs(path, "parameters")["gravity"])
     k = 2.0 * math.pi / length
     omega0 = math.sqrt(g * k * math.tanh(k * depth))
-    cg = 0.5 * (1.0 + 2.0 * k * depth / math.sinh(2.0 * k * depth)) * omega0 / k
+    cg = group_velocity(k, depth, omega0 / k)
     probes = read_probes(path)
     t, eta = probes["time"], probes[probe]
     use = (t >= start) & np.isfinite(eta)
     omega, rate, amplitude, mean, rms = damped_oscillation(t[use], eta[use], omega0)
     period, period0 = 2.0 * math.pi / omega, 2.0 * math.pi / omega0
-    omega, rate, period = float(omega), float(rate), float(period)
     return dict(length=length, depth=depth, kd=k * depth, period=period, period_theory=period0,
                 period_error=period / period0 - 1.0, rate=rate, amplitude=amplitude,
                 loss_per_period=1.0 - math.exp(-rate * period),

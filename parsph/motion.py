@@ -232,12 +232,11 @@ def read_table(path, dim: int, angle: bool = False):
             if not rows and all(c and not _is_number(c) for c in cells):
                 continue   # a header
             raise ValueError(f"not a table of numbers: line {number} is {text_[:60]!r}")
-        if len(values) != 1 + columns and angle:
-            raise ValueError(f"line {number} has {len(values)} columns; a turning motion's "
-                             "file (one with a pivot) needs 2: time and the angle in degrees")
         if len(values) != 1 + columns:
-            raise ValueError(f"line {number} has {len(values)} columns; a {dim}D case needs "
-                             f"{1 + dim} (time, then the displacement's {dim} components)")
+            needs = ("a turning motion's file (one with a pivot) needs 2: time and the angle "
+                     "in degrees" if angle else f"a {dim}D case needs {1 + dim} (time, then "
+                     f"the displacement's {dim} components)")
+            raise ValueError(f"line {number} has {len(values)} columns; {needs}")
         if not all(math.isfinite(v) for v in values):
             raise ValueError(f"line {number} has a value that is not finite: {text_[:60]!r}")
         rows.append(values)

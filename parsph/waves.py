@@ -80,6 +80,12 @@ def whole_periods(t: np.ndarray, t0: float, t1: float, period: float) -> np.ndar
     return (t >= t0) & (t < t0 + n * period)
 
 
+def group_velocity(k: float, depth: float, phase_speed: float) -> float:
+    """Linear theory's group velocity c_g = n c, n = (1 + 2kd / sinh 2kd) / 2
+    (Dean & Dalrymple 1991, ch. 4), c the phase speed omega / k."""
+    return 0.5 * (1.0 + 2.0 * k * depth / math.sinh(2.0 * k * depth)) * phase_speed
+
+
 def decay_per_wavelength(x: np.ndarray, heights: np.ndarray, wavelength: float) -> float:
     """The relative loss of height per wavelength, 1 - exp(-alpha L), from the
     least-squares fit H(x) = H0 exp(-alpha x)."""
@@ -113,4 +119,5 @@ def damped_oscillation(t: np.ndarray, eta: np.ndarray, omega_guess: float,
         dw, dg = omegas[1] - omegas[0], gammas[1] - gammas[0]
         w_lo, w_hi, g_lo, g_hi = omega - dw, omega + dw, gamma - dg, gamma + dg
     r, c = misfit(omega, gamma)
-    return omega, gamma, float(math.hypot(c[1], c[2])), float(c[0]), math.sqrt(r / len(t))
+    return (float(omega), float(gamma), float(math.hypot(c[1], c[2])), float(c[0]),
+            math.sqrt(r / len(t)))
