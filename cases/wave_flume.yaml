@@ -16,7 +16,8 @@
 # spline at h = 1.3 dx the particles pair up (the median distance to the
 # nearest neighbour falls to 0.45 dx within 3 s) and the viscosity that keeps
 # that jitter down took a fifth of the wave's height per wavelength (G1 -6.6%,
-# 19.7% per L); here 0.7% per L and G1 -0.4% (docs/validation.md, "Wave
+# 19.7% per L, as the gauges read it then); here 3.6% per L for the incident
+# wave (the reflection taken out), G1 -0.4% (docs/validation.md, "Wave
 # flume"). Dynamic walls: dummy walls let a particle of the run-up through the
 # wall of the standing wave with these settings (cases/standing_wave.yaml).
 name: wave_flume

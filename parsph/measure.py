@@ -430,15 +430,27 @@ def wave_flume(path, paddle="paddle") -> dict:
     """The wave flume (cases/wave_flume.yaml) against theory: per elevation probe
     G1.. the zero up-crossing waves' mean height, period, crest and trough over
     the steady train (from its arrival: the ramp, then the distance at the group
-    velocity, then two periods, to the run's end); the height's decay per
-    wavelength (an exponential fitted over the G probes); the reflection
-    coefficient from R1 and R2 (Goda & Suzuki 1976, over whole periods once the
-    train is at R2); and the targets: H and T of the paddle's motion, the
-    second-order Stokes crest and trough."""
+    velocity, then two periods, to the run's end); the incident height along
+    the flume and its decay per wavelength (below); the reflection coefficient
+    from R1 and R2 (Goda & Suzuki 1976, over whole periods once the train is
+    at R2); and the targets: H and T of the paddle's motion, the
+    second-order Stokes crest and trough.
+
+    The incident wave along the flume, the reflection taken out: Goda &
+    Suzuki on each pair of neighbouring G probes (``along``: the pair's mid-point,
+    incident height and reflection), and the exponential fitted through those
+    heights, which gives the decay per wavelength (``decay_per_wavelength``)
+    and the height it extrapolates to at the paddle's rest position x = 0
+    (``incident_at_paddle``). A single gauge's height reads the incident wave
+    times 1 +- the reflection coefficient, depending on where the partial
+    standing wave has its nodes, so the exponential through the gauges' own
+    heights (``crossing_decay_per_wavelength``) mixes that pattern into the
+    decay."""
     from .restart import read_case
     from .motion import wave_number
-    from .waves import (decay_per_wavelength, group_velocity, incident_reflected,
-                        stokes_second_amplitude, whole_periods, zero_up_crossing)
+    from .waves import (decay_per_wavelength, exponential_trend, group_velocity,
+                        incident_along, incident_reflected, stokes_second_amplitude,
+                        whole_periods, zero_up_crossing)
     case = read_case(path)
     m = case["motions"][paddle]
     H, T, d = float(m["height"]), float(m["period"]), float(m["depth"])
@@ -451,11 +463,12 @@ def wave_flume(path, paddle="paddle") -> dict:
     probes = read_probes(path)
     t = probes["time"]
     where = {p["name"]: float(p["x"]) for p in case["probes"]["elevation"]}
+    #: the steady train at a gauge: the ramp, the way there at c_g, two periods
+    starts = {name: ramp + x / cg + 2 * T for name, x in where.items()}
     out = {"H": H, "T": T, "d": d, "L": L, "kd": k * d, "crest_theory": H / 2 + a2,
            "trough_theory": H / 2 - a2, "gauges": {}}
     for name, x in where.items():
-        t0 = ramp + x / cg + 2 * T
-        use = t >= t0
+        use = t >= starts[name]
         eta = probes[name][use] - d
         if use.sum() < 3 * T / max(t[1] - t[0], 1e-9):
             out["gauges"][name] = dict(x=x, height=math.nan, period=math.nan, crest=math.nan,
@@ -468,12 +481,21 @@ def wave_flume(path, paddle="paddle") -> dict:
     gauges = [g_ for n, g_ in out["gauges"].items() if n.startswith("G")]
     xs = np.array([g_["x"] for g_ in gauges])
     hs = np.array([g_["height"] for g_ in gauges])
-    out["decay_per_wavelength"] = (decay_per_wavelength(xs, hs, L)
-                                   if np.isfinite(hs).sum() >= 2 else math.nan)
+    out["crossing_decay_per_wavelength"] = (decay_per_wavelength(xs, hs, L)
+                                            if np.isfinite(hs).sum() >= 2 else math.nan)
+    g_names = [n for n in where if n.startswith("G")]
+    out["along"] = incident_along(t, {n: probes[n] for n in g_names},
+                                  {n: where[n] for n in g_names}, k, T, starts)
+    if len(out["along"]) >= 2:
+        x_mid = np.array([p["x"] for p in out["along"]])
+        h_inc = np.array([p["incident"] for p in out["along"]])
+        h0, rate = exponential_trend(x_mid, h_inc)
+        out.update(incident_at_paddle=h0, decay_per_wavelength=1.0 - math.exp(-rate * L))
+    else:
+        out.update(incident_at_paddle=math.nan, decay_per_wavelength=math.nan)
     if "R1" in where and "R2" in where:
         x1, x2 = where["R1"], where["R2"]
-        t0 = ramp + x2 / cg + 2 * T
-        use = whole_periods(t, t0, t[-1], T)
+        use = whole_periods(t, starts["R2"], t[-1], T)
         e1, e2 = probes["R1"][use], probes["R2"][use]
         ok = np.isfinite(e1) & np.isfinite(e2)
         if ok.all() and use.sum() > 0:

@@ -86,12 +86,42 @@ def group_velocity(k: float, depth: float, phase_speed: float) -> float:
     return 0.5 * (1.0 + 2.0 * k * depth / math.sinh(2.0 * k * depth)) * phase_speed
 
 
+def exponential_trend(x: np.ndarray, values: np.ndarray):
+    """(V0, alpha) of the least-squares fit of log V(x) = log V0 - alpha x over
+    the finite positive values."""
+    ok = np.isfinite(values) & (values > 0.0)
+    slope, intercept = np.polyfit(np.asarray(x, float)[ok], np.log(values[ok]), 1)
+    return float(math.exp(intercept)), float(-slope)
+
+
 def decay_per_wavelength(x: np.ndarray, heights: np.ndarray, wavelength: float) -> float:
     """The relative loss of height per wavelength, 1 - exp(-alpha L), from the
     least-squares fit H(x) = H0 exp(-alpha x)."""
-    ok = np.isfinite(heights) & (heights > 0.0)
-    slope = np.polyfit(x[ok], np.log(heights[ok]), 1)[0]
-    return float(1.0 - math.exp(slope * wavelength))
+    return float(1.0 - math.exp(-exponential_trend(x, heights)[1] * wavelength))
+
+
+def incident_along(t, records: dict, where: dict, k: float, period: float, starts: dict):
+    """The incident wave along a line of gauges, the reflection taken out: for
+    each pair of neighbouring gauges (in x) whose spacing is within Goda &
+    Suzuki's range 0.05-0.45 L, :func:`incident_reflected` over the whole
+    periods from ``starts[name]`` of the pair's farther gauge to the record's
+    end. Returns a list of dicts: the pair's names, its mid-point x, the
+    incident wave's height 2 |a_I| and the reflection |a_R| / |a_I| there."""
+    length = 2.0 * math.pi / k
+    names = sorted(records, key=lambda n: where[n])
+    out = []
+    for a, b in zip(names[:-1], names[1:]):
+        spacing = where[b] - where[a]
+        if not 0.05 < spacing / length < 0.45:
+            continue
+        use = whole_periods(t, starts[b], t[-1], period)
+        e1, e2 = records[a][use], records[b][use]
+        if use.sum() == 0 or not (np.isfinite(e1).all() and np.isfinite(e2).all()):
+            continue
+        a_i, _, kr = incident_reflected(t[use], e1, e2, spacing, k, period)
+        out.append(dict(gauges=(a, b), x=0.5 * (where[a] + where[b]), incident=2.0 * a_i,
+                        reflection=kr))
+    return out
 
 
 def damped_oscillation(t: np.ndarray, eta: np.ndarray, omega_guess: float,

@@ -16,7 +16,8 @@ from parsph.measure import wave_flume
 from parsph.config import CaseError, load_case
 from parsph.kernels.damping import relax_velocities
 from parsph.motion import wave_number
-from parsph.waves import (decay_per_wavelength, incident_reflected, stokes_second_amplitude,
+from parsph.waves import (decay_per_wavelength, exponential_trend, incident_along,
+                          incident_reflected, stokes_second_amplitude,
                           whole_periods, zero_up_crossing)
 
 H, T, D, G = 0.08, 1.4, 0.4, 9.81
@@ -57,6 +58,35 @@ def test_two_gauges_separate_incident_and_reflected_waves(reflection):
     a_i, a_r, kr = incident_reflected(t[use], eta(4.3)[use], eta(4.9)[use], 0.6, K, T)
     assert a_i == pytest.approx(H / 2, rel=1e-3)
     assert kr == pytest.approx(reflection, abs=1e-3)
+
+
+def test_incident_along_a_flume_takes_the_reflection_out_of_a_decaying_train():
+    # an incident train decaying as exp(-alpha x) and a reflected one of a tenth
+    # of its height, decaying the other way, at six gauges a metre apart: each
+    # gauge's own height swings with the partial standing wave, the pairs read
+    # the incident height at their mid-points, and the exponential through
+    # them gives back alpha and the height at x = 0. Exact without decay
+    # (1e-14); here a pair sees the amplitudes change by alpha dl = 2% across
+    # it, which Goda & Suzuki's constant amplitudes mix (the reflected wave's
+    # growth the other way too): measured within 2.2e-3 of the heights, alpha
+    # 4.7% low, the height at x = 0 0.3% low
+    alpha, w = 0.02, 2 * math.pi / T
+    t = np.arange(0.0, 20.0 * T, 0.02)
+    where = {f"G{i}": float(i) for i in range(1, 7)}
+    records = {n: (H / 2 * np.exp(-alpha * x) * np.cos(w * t - K * x)
+                   + 0.1 * H / 2 * np.exp(-alpha * (12.0 - x)) * np.cos(w * t + K * x + 0.7))
+               for n, x in where.items()}
+    along = incident_along(t, records, where, K, T, dict.fromkeys(where, 2.0))
+    assert [p["gauges"] for p in along] == [(f"G{i}", f"G{i + 1}") for i in range(1, 6)]
+    for p in along:
+        assert p["incident"] == pytest.approx(H * math.exp(-alpha * p["x"]), rel=3e-3)
+    h0, rate = exponential_trend(np.array([p["x"] for p in along]),
+                                 np.array([p["incident"] for p in along]))
+    assert h0 == pytest.approx(H, rel=5e-3)
+    assert rate == pytest.approx(alpha, rel=0.1)
+    # a pair closer than 0.05 L or farther than 0.45 L apart is left out
+    assert incident_along(t, {"a": records["G1"], "b": records["G2"]}, {"a": 0.0, "b": 0.05},
+                          K, T, {"a": 2.0, "b": 2.0}) == []
 
 
 def test_decay_per_wavelength_of_an_exponential():
@@ -105,11 +135,13 @@ def test_the_wave_flume_against_theory(tmp_path):
     """cases/wave_flume.yaml as it is (dx = 2 cm, H / dx = 4) on 2 ranks: the
     period at every gauge within 1.5% of the paddle's (measured within 1.0%:
     at G6 the steady train lasts three waves, whose crossings jitter), the
-    height at G1 and G2 within 5% and 8% of H (measured -0.4% and -5.6%),
-    the reflection of the damping zone below 10% (measured 3.4%), the decay
-    per wavelength below 5% (measured 0.7%; 5.0% at dx = 4 cm; 19.7% with the
-    cubic spline and alpha 0.01), no water lost, and the energy the zone took
-    out counted."""
+    height at G1 and G2 within 5% and 8% of H (measured -0.4% and -5.6%: the
+    decay and the partial standing wave of the reflection), the incident
+    wave (the reflection taken out) at the first pair G1-G2 and extrapolated
+    to the paddle within 5% (measured -1.9% and +0.2%), the reflection of the
+    damping zone below 10% (measured 3.4%), the incident wave's decay per
+    wavelength below 5% (measured 3.6%; 7.0% at dx = 4 cm), no water lost,
+    and the energy the zone took out counted."""
     if shutil.which("mpirun") is None:
         pytest.skip("no mpirun")
     out = tmp_path / "flume.h5"
@@ -122,6 +154,9 @@ def test_the_wave_flume_against_theory(tmp_path):
         assert g["waves"] >= 2, name   # G6: the train is there for 3.4 periods
     assert m["gauges"]["G1"]["height"] == pytest.approx(H, rel=0.05)
     assert m["gauges"]["G2"]["height"] == pytest.approx(H, rel=0.08)
+    assert m["along"][0]["gauges"] == ("G1", "G2")
+    assert m["along"][0]["incident"] == pytest.approx(H, rel=0.05)
+    assert m["incident_at_paddle"] == pytest.approx(H, rel=0.05)
     assert m["reflection"] < 0.10
     assert m["decay_per_wavelength"] < 0.05
     with h5py.File(out, "r") as f:
