@@ -101,13 +101,19 @@ class WallLines:
                 out[k] = self.motions[m].turn(self.normals[k:k + 1], t)[0]
         return out
 
-    def edges_at(self, starts=None, ends=None) -> np.ndarray:
-        """The edges of the walls moved to ``starts, ends`` (walls only
-        translate: in 3D as set up; in 2D end - start of the moved ends, as the
-        guard has always measured them)."""
+    def edges_at(self, starts=None, ends=None, t=None) -> np.ndarray:
+        """The edges of the walls moved to ``starts, ends``: in 2D end - start of
+        the moved ends (as the guard has always measured them); in 3D as set up,
+        turned with the walls that turn (given the time ``t`` they are at)."""
         if self.dim == 2 and starts is not None:
             return (ends - starts)[:, None, :]
-        return self.edges
+        if t is None or not self.any_turning:
+            return self.edges
+        out = self.edges.copy()
+        for k, m in enumerate(self.motion):
+            if m >= 0 and self.motions[m].rotates:
+                out[k] = self.motions[m].turn(self.edges[k], t)
+        return out
 
     def meets_other(self, point, index: int, tol: float, towards=None) -> bool:
         """True when ``point`` lies within ``tol`` of a wall other than ``index``;
@@ -158,8 +164,12 @@ def _reach(case: CaseConfig, name: str) -> float:
     if m.pivot is None:
         return 0.0
     pivot = np.asarray(m.pivot, dtype=float)
-    ends = [np.asarray(p, dtype=float) for x in case.walls if x.motion == name
-            for p in (x.start, x.end)]
+    if case.dim == 3:   # a rectangle's or a box's corners
+        ends = [np.array(c, dtype=float) for x in case.walls if x.motion == name
+                for c in itertools.product(x.x, x.y, x.z)]
+    else:
+        ends = [np.asarray(p, dtype=float) for x in case.walls if x.motion == name
+                for p in (x.start, x.end)]
     far = max((float(np.linalg.norm(p - pivot)) for p in ends), default=0.0)
     return far + 2.0 * case.particles.h_factor * case.particles.dx
 

@@ -114,7 +114,7 @@ class Guard:
             starts_then, _ = self.lines.at(t_start)
             d, _, _, crossed, i, w = kernels.wall_passage(
                 n, pos_start, fluid.pos, starts_then, starts,
-                self.lines.edges_at(starts, ends), self.lines.normals_at(t),
+                self.lines.edges_at(starts, ends, t), self.lines.normals_at(t),
                 self.crossing_depth)
             self.closest_approach = min(self.closest_approach, d)
             if i >= 0:

@@ -366,22 +366,30 @@ class PistonWaves(Translation):
 
 
 class RotationMotion:
-    """A turn about ``pivot`` by theta(t) = r(t) A sin(2 pi f t) (2D), the
+    """A turn about ``pivot`` by theta(t) = r(t) A sin(2 pi f t), the
     amplitude A in degrees, with the linear start ramp r(t) = min(t / ramp, 1)
-    of the sine motion (off when ramp = 0): a tank rolled about a point. A
-    point set up at p is at c + R(theta) (p - c), c the pivot; with q its
-    offset from c now, its velocity is omega x q = omega (-q_y, q_x) and its
-    acceleration alpha x q - omega^2 q (omega = theta', alpha = theta'').
+    of the sine motion (off when ramp = 0): a tank rolled about a point (2D)
+    or about the line through the pivot along ``axis`` (3D). A point set up at
+    p is at c + R(theta) (p - c), c the pivot, R the turn by theta
+    counter-clockwise (2D; in 3D right-handed about the unit axis a:
+    Rodrigues' R = cos(theta) I + sin(theta) [a]x + (1 - cos(theta)) a a^T);
+    with q its offset from c now, its velocity is omega a x q (2D: omega
+    (-q_y, q_x)) and its acceleration alpha a x q + omega^2 a x (a x q) (2D:
+    alpha (-q_y, q_x) - omega^2 q), omega = theta', alpha = theta''.
     ``reach`` is the largest distance from the pivot of what it turns (for the
     top speed)."""
     rotates = True
 
-    def __init__(self, angle_deg: float, frequency: float, ramp: float, pivot, reach: float):
+    def __init__(self, angle_deg: float, frequency: float, ramp: float, pivot, reach: float,
+                 axis=None):
         self.a = math.radians(angle_deg)
         self.w = 2.0 * math.pi * frequency
         self.ramp = ramp
         self.pivot = np.asarray(pivot, dtype=float)
         self.reach = reach
+        #: the unit vector the turn is about (3D); None in 2D, where it turns in the plane
+        self.axis = None if axis is None else np.asarray(axis, dtype=float) / float(
+            np.linalg.norm(axis))
 
     def angles(self, t: float):
         """(theta, omega, alpha) at t."""
@@ -401,7 +409,19 @@ class RotationMotion:
 
     def _matrix(self, theta: float) -> np.ndarray:
         c, s = math.cos(theta), math.sin(theta)
-        return np.array([[c, -s], [s, c]])
+        if self.axis is None:
+            return np.array([[c, -s], [s, c]])
+        x, y, z = self.axis.tolist()
+        u = 1.0 - c
+        return np.array([[c + x * x * u, x * y * u - z * s, x * z * u + y * s],
+                         [y * x * u + z * s, c + y * y * u, y * z * u - x * s],
+                         [z * x * u - y * s, z * y * u + x * s, c + z * z * u]])
+
+    def _across(self, q: np.ndarray) -> np.ndarray:
+        """a x q for each row of q (2D: (-q_y, q_x))."""
+        if self.axis is None:
+            return np.column_stack([-q[:, 1], q[:, 0]])
+        return np.cross(self.axis, q)
 
     def place(self, points: np.ndarray, t: float) -> np.ndarray:
         theta = self.angles(t)[0]
@@ -410,12 +430,15 @@ class RotationMotion:
     def point_velocity(self, points: np.ndarray, t: float) -> np.ndarray:
         _, omega, _ = self.angles(t)
         q = self.place(points, t) - self.pivot
-        return omega * np.column_stack([-q[:, 1], q[:, 0]])
+        return omega * self._across(q)
 
     def point_acceleration(self, points: np.ndarray, t: float) -> np.ndarray:
         _, omega, alpha = self.angles(t)
         q = self.place(points, t) - self.pivot
-        return alpha * np.column_stack([-q[:, 1], q[:, 0]]) - omega * omega * q
+        if self.axis is None:
+            return alpha * self._across(q) - omega * omega * q
+        across = self._across(q)
+        return alpha * across + omega * omega * self._across(across)
 
     def turn(self, vectors: np.ndarray, t: float) -> np.ndarray:
         return vectors @ self._matrix(self.angles(t)[0]).T
@@ -470,8 +493,8 @@ class TableRotation(RotationMotion):
     value at t = 0, its derivatives the angular velocity and acceleration): a
     tank's roll recorded in the laboratory."""
 
-    def __init__(self, times, angles_deg, pivot, reach: float):
-        super().__init__(0.0, 1.0, 0.0, pivot, reach)
+    def __init__(self, times, angles_deg, pivot, reach: float, axis=None):
+        super().__init__(0.0, 1.0, 0.0, pivot, reach, axis)
         self.table = TableMotion(times, np.radians(np.asarray(angles_deg, dtype=float)))
 
     def angles(self, t: float):
@@ -489,12 +512,12 @@ def make_motion(cfg, gravity: float, reach: float = 0.0):
     dispersion relation of a wave paddle, ``reach`` the largest distance from
     a rotation's pivot of the walls it turns)."""
     if cfg.kind == "rotation":
-        return RotationMotion(cfg.angle, cfg.frequency, cfg.ramp, cfg.pivot, reach)
+        return RotationMotion(cfg.angle, cfg.frequency, cfg.ramp, cfg.pivot, reach, cfg.axis)
     if cfg.kind == "constant":
         return ConstantMotion(cfg.velocity, cfg.start, cfg.duration, cfg.ramp)
     if cfg.kind == "file" and cfg.pivot is not None:
         return TableRotation(*read_table(cfg.file, len(cfg.velocity), angle=True), cfg.pivot,
-                             reach)
+                             reach, cfg.axis)
     if cfg.kind == "file":
         return TableMotion(*read_table(cfg.file, len(cfg.velocity)))
     if cfg.kind == "waves" and cfg.paddle == "flap":

@@ -364,17 +364,80 @@ def test_a_file_of_angles_with_a_wrong_table_is_refused(tmp_path):
         load_case(CASES / "sloshing_3d.yaml", ["motions.tank.kind=file",
                                                f"motions.tank.file={ROLL_TABLE}",
                                                "motions.tank.pivot=[0.5,0.1,0.0]"])
-    assert "2D only" in str(err.value)
+    assert "motions.tank.axis: missing" in str(err.value)
 
 
-def test_a_rotation_needs_a_pivot_and_two_dimensions():
+@pytest.mark.parametrize("case,sets,words", [
+    ("sloshing.yaml", [], ["motions.tank.pivot: missing"]),
+    ("sloshing_3d.yaml", ["motions.tank.pivot=[0.5,0.1,0.0]"],
+     ["motions.tank.axis: missing", "line through the pivot"]),
+    ("sloshing.yaml", ["motions.tank.pivot=[0.5,0.0]", "motions.tank.axis=[0,0,1]"],
+     ["motions.tank.axis: a 3D key", "in the plane"]),
+    ("sloshing_3d.yaml", ["motions.tank.pivot=[0.5,0.1,0.0]", "motions.tank.axis=[0,0,0]"],
+     ["motions.tank.axis = [0.0, 0.0, 0.0]", "no direction"]),
+    ("sloshing_3d.yaml", ["motions.tank.pivot=[0.5,0.1,0.0]", "motions.tank.axis=[0,1]"],
+     ["motions.tank.axis = [0.0, 1.0]", "2 components in a 3D case"]),
+    ("sloshing_3d.yaml", ["motions.tank.kind=sine", "motions.tank.axis=[0,1,0]"],
+     ["motions.tank.axis: only a turning motion", "'sine'"]),
+])
+def test_a_rotation_needs_a_pivot_and_in_3d_an_axis(case, sets, words):
     base = ["motions.tank.kind=rotation", "motions.tank.angle=3"]
     with pytest.raises(CaseError) as err:
-        load_case(CASES / "sloshing.yaml", base)
-    assert "motions.tank.pivot: missing" in str(err.value)
+        load_case(CASES / case, base + sets)
+    for w in words:
+        assert w in str(err.value), str(err.value)
+
+
+def test_a_flap_paddle_is_refused_in_3d():
     with pytest.raises(CaseError) as err:
-        load_case(CASES / "sloshing_3d.yaml", base + ["motions.tank.pivot=[0.5,0.1,0.0]"])
+        load_case(CASES / "sloshing_3d.yaml", [
+            "motions.tank.kind=waves", "motions.tank.paddle=flap", "motions.tank.height=0.02",
+            "motions.tank.period=1.0", "motions.tank.depth=0.15",
+            "motions.tank.pivot=[0.0,0.1,0.0]"])
+    assert "motions.tank.paddle = flap" in str(err.value)
     assert "2D only" in str(err.value)
+
+
+def test_a_rotation_in_3d_turns_about_its_axis_with_consistent_derivatives():
+    """Rodrigues' turn about a skew axis through the pivot: rigid, the axis'
+    points fixed, the components along it kept, the derivatives those of the
+    placed points (central differences, eps = 1e-6); about [0, -1, 0] it is the
+    2D turn of (x, z) counter-clockwise."""
+    from parsph.motion import RotationMotion
+    axis = np.array([1.0, 2.0, -0.5])
+    m = RotationMotion(6.0, 0.8, ramp=0.5, pivot=[0.5, 0.1, 0.0], reach=1.2, axis=axis)
+    unit = axis / np.linalg.norm(axis)
+    pts = np.array([[0.0, 0.0, 0.0], [1.0, 0.2, 0.5], [0.3, -0.1, 0.4],
+                    [0.5 + unit[0], 0.1 + unit[1], unit[2]]])   # the last on the axis
+    eps = 1e-6
+    for t in (0.2, 0.49, 0.51, 1.7):
+        theta = m.angles(t)[0]
+        placed = m.place(pts, t)
+        q0, q = pts - m.pivot, placed - m.pivot
+        np.testing.assert_allclose(np.linalg.norm(q, axis=1), np.linalg.norm(q0, axis=1),
+                                   rtol=1e-14)
+        np.testing.assert_allclose(q @ unit, q0 @ unit, atol=1e-15)
+        np.testing.assert_allclose(placed[3], pts[3], atol=1e-15)
+        # the angle between the parts across the axis, signed by the axis
+        p0, p = q0[0] - (q0[0] @ unit) * unit, q[0] - (q[0] @ unit) * unit
+        assert math.atan2(np.cross(p0, p) @ unit, p0 @ p) == pytest.approx(theta, abs=1e-14)
+        fd_v = (m.place(pts, t + eps) - m.place(pts, t - eps)) / (2 * eps)
+        fd_a = (m.point_velocity(pts, t + eps) - m.point_velocity(pts, t - eps)) / (2 * eps)
+        np.testing.assert_allclose(m.point_velocity(pts, t), fd_v, rtol=1e-6, atol=1e-9)
+        np.testing.assert_allclose(m.point_acceleration(pts, t), fd_a, rtol=1e-5, atol=1e-7)
+        np.testing.assert_allclose(m.turn(q0, t), q, atol=1e-15)
+    far = pts[1:2]
+    fastest = max(np.linalg.norm(m.point_velocity(far, s)) for s in np.linspace(0, 4, 4001))
+    assert fastest <= m.top_speed * np.linalg.norm(far - m.pivot) / m.reach
+    # about -y: the 2D turn in the x-z plane
+    flat = RotationMotion(6.0, 0.8, 0.5, [0.5, 0.0], 1.2)
+    tilted = RotationMotion(6.0, 0.8, 0.5, [0.5, 0.1, 0.0], 1.2, axis=[0.0, -1.0, 0.0])
+    xz = np.array([[0.0, 0.0], [1.0, 0.5], [0.2, 0.3]])
+    xyz = np.column_stack([xz[:, 0], np.full(3, 0.1), xz[:, 1]])
+    for t in (0.3, 1.1):
+        np.testing.assert_allclose(tilted.place(xyz, t)[:, [0, 2]], flat.place(xz, t), atol=1e-15)
+        np.testing.assert_allclose(tilted.point_acceleration(xyz, t)[:, [0, 2]],
+                                   flat.point_acceleration(xz, t), atol=1e-13)
 
 
 def test_a_flap_paddle_turns_by_its_stroke_at_the_still_water_level():

@@ -384,3 +384,59 @@ def test_spheric_test2_front_and_heights_against_the_experiment(tmp_path):
     assert row["rms_H3_m"] < 0.05 and row["rms_H4_m"] < 0.05, row
     force = read_probes(out)["F"]
     assert np.isfinite(force[1:]).all() and np.abs(force[1:, 0]).max() > 10.0   # the impact
+
+
+# ------------------------------------------------------------------ a rolled 3D tank
+
+ROLL_3D = ["particles.dx=0.025", "time.end=0.15", "output.interval=0.05",
+           "motions.tank.kind=rotation", "motions.tank.angle=4", "motions.tank.frequency=1",
+           "motions.tank.pivot=[0.5,0.1,0.0]", "motions.tank.axis=[0,-1,0]"]
+
+
+def test_a_rolled_3d_tanks_faces_turn_with_it():
+    """The tank's faces (corner and both edges) turn about the axis, so that
+    the guard measures crossings against the turned rectangles."""
+    case = load_case(CASES / "sloshing_3d.yaml", ROLL_3D)
+    lines = wall_lines(case)
+    motion = lines.motions[0]
+    assert lines.any_turning
+    t = 0.2
+    starts, ends = lines.at(t)
+    edges = lines.edges_at(starts, ends, t)
+    for k in range(len(lines)):
+        corners = lines.starts[k] + np.array([[0, 0], [1, 0], [0, 1], [1, 1]]) @ lines.edges[k]
+        turned = starts[k] + np.array([[0, 0], [1, 0], [0, 1], [1, 1]]) @ edges[k]
+        np.testing.assert_allclose(turned, motion.place(corners, t), atol=1e-15)
+        np.testing.assert_allclose(ends[k], motion.place(lines.ends[k:k + 1], t)[0], atol=1e-15)
+    np.testing.assert_allclose(lines.normals_at(t), motion.turn(lines.normals, t), atol=1e-15)
+
+
+@needs_mpirun
+@pytest.mark.mpi
+@pytest.mark.parametrize("method", ["dynamic", "dummy"])
+def test_a_rolled_3d_tank_is_the_same_on_1_and_2_ranks(tmp_path, method):
+    """cases/sloshing_3d.yaml rolled by 4 degrees at 1 Hz about the floor's
+    centre line (y) instead of swayed: the walls' particles where the turn has
+    them, the water held, and serial = 2 ranks bit for bit."""
+    import math
+    outs = []
+    for ranks in (1, 2):
+        out = tmp_path / f"roll{ranks}.h5"
+        r = run_ranks(ranks, CASES / "sloshing_3d.yaml", "--output", out,
+                      *[a for s in ROLL_3D + [f"boundary.method={method}"] for a in ("--set", s)])
+        assert r.returncode == 0, r.stderr
+        outs.append(out)
+    same_states(outs[0], outs[1], at_least=4)
+    names = snapshot_names(outs[0])
+    first, last = (read_snapshot(outs[0], n) for n in (names[0], names[-1]))
+    t = float(read_times(outs[0])[-1])
+    theta = math.radians(4.0) * math.sin(2 * math.pi * t)
+    wall0 = np.argsort(first["id"])[first["kind"][np.argsort(first["id"])] != 0]
+    order = np.argsort(last["id"])
+    q = first["position"][wall0] - np.array([0.5, 0.1, 0.0])
+    c, s = math.cos(theta), math.sin(theta)
+    want = np.column_stack([c * q[:, 0] - s * q[:, 2], q[:, 1], s * q[:, 0] + c * q[:, 2]])
+    got = last["position"][order][last["kind"][order] != 0] - np.array([0.5, 0.1, 0.0])
+    np.testing.assert_allclose(got, want, atol=1e-12)
+    fluid = last["kind"] == 0
+    assert np.isfinite(last["position"][fluid]).all()

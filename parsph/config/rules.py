@@ -55,9 +55,23 @@ def _check_dimension(case: CaseConfig, dim: int) -> None:
         if m.kind == "waves" and m.paddle == "flap" and m.order != 1:
             raise CaseError(f"motions.{name}.order = {m.order}: a flap paddle is first order "
                             "only (the second-order correction is for the piston)")
-        if turns and dim == 3:
-            raise CaseError(f"motions.{name}: a turning motion is 2D only for now (the case "
-                            "is 3D: its water blocks have z)")
+        if turns and dim == 3 and m.kind == "waves":
+            raise CaseError(f"motions.{name}.paddle = flap: a flap paddle is 2D only for now "
+                            "(the case is 3D: its water blocks have z)")
+        if m.axis is not None and dim == 2:
+            raise CaseError(f"motions.{name}.axis: a 3D key, but the case is 2D (its water "
+                            "blocks have no z): a 2D turn is in the plane")
+        if m.axis is not None and not turns:
+            raise CaseError(f"motions.{name}.axis: only a turning motion (rotation, a file "
+                            f"of angles) has an axis; this one is kind {m.kind!r}")
+        if turns and dim == 3 and m.axis is None:
+            raise CaseError(f"motions.{name}.axis: missing; in 3D a turn is about the line "
+                            "through the pivot along it ([a_x, a_y, a_z])")
+        if m.axis is not None:
+            vectors.append((f"motions.{name}.axis", m.axis))
+            if len(m.axis) == dim and not any(m.axis):
+                raise CaseError(f"motions.{name}.axis = {list(m.axis)}: the zero vector has "
+                                "no direction")
         if turns and m.pivot is None:
             raise CaseError(f"motions.{name}.pivot: missing; a turning motion turns about it "
                             "([x, y], m)")

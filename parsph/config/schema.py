@@ -148,7 +148,7 @@ class MotionConfig:
     kind: str = text(dataclasses.MISSING, "'constant' (velocity for a duration, then rest), "
                      "'sine' (amplitude sin(2 pi frequency t)), 'file' (a displacement "
                      "recorded against time), 'waves' (a paddle making regular waves) or "
-                     "'rotation' (a turn about a pivot, angle sin(2 pi frequency t); 2D)",
+                     "'rotation' (a turn about a pivot, angle sin(2 pi frequency t))",
                      choices=("constant", "sine", "file", "waves", "rotation"))
     velocity: typing.Optional[tuple] = point(
         None, "constant: the velocity [u, v] (3D: [u, v, w]), m/s; default 0", optional=True)
@@ -161,7 +161,13 @@ class MotionConfig:
     angle: float = number(0.0, "rotation: the amplitude of the angle, degrees (counter-"
                           "clockwise positive)")
     pivot: typing.Optional[tuple] = point(None, "rotation, a flap paddle, a file of angles: "
-                                          "the point [x, y] it turns about, m", optional=True)
+                                          "the point [x, y] (3D: [x, y, z]) it turns about, m",
+                                          optional=True)
+    axis: typing.Optional[tuple] = point(None, "rotation, a file of angles, 3D only: the "
+                                         "direction [a_x, a_y, a_z] of the line through the "
+                                         "pivot it turns about (the angle right-handed about "
+                                         "it: [0, -1, 0] turns x towards z as a 2D turn "
+                                         "turns x towards y)", optional=True)
     ramp: float = number(0.0, "sine, rotation: the amplitude grows linearly over this time; "
                          "constant: "
                          "the velocity does (a smooth start instead of an impulsive one); "
@@ -169,7 +175,7 @@ class MotionConfig:
                          ge=0.0)
     file: str = text("", "file: a CSV table of time (s) and the displacement's D components "
                      "(m), or, with a pivot, of time and the angle (degrees, counter-clockwise; "
-                     "2D), from t <= 0 to at least time.end; a path relative to the case file; "
+                     "3D: about the axis), from t <= 0 to at least time.end; a path relative to the case file; "
                      "interpolated by a cubic spline, whose derivatives are the velocity and "
                      "acceleration")
     paddle: str = text("piston", "waves: the paddle ('piston': the wall moves along x as a "
