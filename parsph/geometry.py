@@ -288,7 +288,8 @@ def behind_lines(pos: np.ndarray, lines: WallLines, clearance: float,
                  starts=None, ends=None) -> np.ndarray:
     """True for points closer than ``clearance`` to a wall's water side, or behind
     it, within the wall's length: where no water particle may be. ``starts`` and
-    ``ends`` default to the walls as set up (pass ``lines.at(t)`` for moved walls)."""
+    ``ends`` default to the walls as set up; other ones may only translate them
+    (the normals and, in 3D, the edges are those as set up)."""
     starts = lines.starts if starts is None else starts
     ends = lines.ends if ends is None else ends
     edges = lines.edges_at(starts, ends)

@@ -449,8 +449,8 @@ def wave_flume(path, paddle="paddle") -> dict:
     from .restart import read_case
     from .motion import wave_number
     from .waves import (decay_per_wavelength, exponential_trend, group_velocity,
-                        incident_along, incident_reflected, stokes_second_amplitude,
-                        whole_periods, zero_up_crossing)
+                        incident_along, incident_reflected, train_wave_number,
+                        stokes_second_amplitude, whole_periods, zero_up_crossing)
     case = read_case(path)
     m = case["motions"][paddle]
     H, T, d = float(m["height"]), float(m["period"]), float(m["depth"])
@@ -483,16 +483,23 @@ def wave_flume(path, paddle="paddle") -> dict:
     hs = np.array([g_["height"] for g_ in gauges])
     out["crossing_decay_per_wavelength"] = (decay_per_wavelength(xs, hs, L)
                                             if np.isfinite(hs).sum() >= 2 else math.nan)
-    g_names = [n for n in where if n.startswith("G")]
-    out["along"] = incident_along(t, {n: probes[n] for n in g_names},
-                                  {n: where[n] for n in g_names}, k, T, starts)
-    if len(out["along"]) >= 2:
-        x_mid = np.array([p["x"] for p in out["along"]])
-        h_inc = np.array([p["incident"] for p in out["along"]])
-        h0, rate = exponential_trend(x_mid, h_inc)
-        out.update(incident_at_paddle=h0, decay_per_wavelength=1.0 - math.exp(-rate * L))
+    g_records = {n: probes[n] for n in where if n.startswith("G")}
+    g_where = {n: where[n] for n in g_records}
+    # the train's own k (amplitude dispersion puts it 1-1.5% below linear
+    # theory's here), over whole periods once the train is at every G gauge
+    k_train = (train_wave_number(t, g_records, g_where, T, max(starts[n] for n in g_records), k)
+               if g_records else math.nan)
+    out["wave_number"] = k_train
+    out["along"] = (incident_along(t, g_records, g_where, k_train, T, starts)
+                    if math.isfinite(k_train) else [])
+    h_inc = np.array([p["incident"] for p in out["along"]])
+    if np.isfinite(h_inc).sum() >= 2:
+        h0, rate = exponential_trend(np.array([p["x"] for p in out["along"]]), h_inc)
+        out.update(incident_at_paddle=h0, incident_decay_rate=rate,
+                   decay_per_wavelength=1.0 - math.exp(-rate * L))
     else:
-        out.update(incident_at_paddle=math.nan, decay_per_wavelength=math.nan)
+        out.update(incident_at_paddle=math.nan, incident_decay_rate=math.nan,
+                   decay_per_wavelength=math.nan)
     if "R1" in where and "R2" in where:
         x1, x2 = where["R1"], where["R2"]
         use = whole_periods(t, starts["R2"], t[-1], T)

@@ -156,6 +156,8 @@ class Snapshots(Hook):
             if run.lines.any_turning:   # turned walls: their lines themselves
                 attrs["wall_start"], attrs["wall_end"] = run.lines.at(run.t)
                 attrs["wall_normal"] = run.lines.normals_at(run.t)
+                if run.lines.dim == 3:   # the rectangles' turned edges
+                    attrs["wall_edges"] = run.lines.edges_at(t=run.t)
         data = self.snapshot_fields()
         if self.single:
             # float32 snapshots; what a restart needs, in full, in /restart

@@ -211,7 +211,10 @@ def wall_rectangles(path, snap: dict = None) -> list:
     walls = read_attrs(path, "walls")
     starts = np.asarray(walls["start"], dtype=float).reshape(-1, 3)
     edges = np.asarray(walls["edges"], dtype=float).reshape(-1, 2, 3)
-    if snap is not None and "wall_shift" in snap:
+    if snap is not None and "wall_edges" in snap:   # turned walls: as written
+        starts = np.asarray(snap["wall_start"], dtype=float).reshape(-1, 3)
+        edges = np.asarray(snap["wall_edges"], dtype=float).reshape(-1, 2, 3)
+    elif snap is not None and "wall_shift" in snap:
         starts = starts + np.asarray(snap["wall_shift"]).reshape(-1, 3)
     return [np.array([a, a + e[0], a + e[0] + e[1], a + e[1], a]) for a, e in zip(starts, edges)]
 

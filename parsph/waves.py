@@ -100,13 +100,53 @@ def decay_per_wavelength(x: np.ndarray, heights: np.ndarray, wavelength: float) 
     return float(1.0 - math.exp(-exponential_trend(x, heights)[1] * wavelength))
 
 
-def incident_along(t, records: dict, where: dict, k: float, period: float, starts: dict):
+def train_wave_number(t, records: dict, where: dict, period: float, start: float,
+                      k_guess: float) -> float:
+    """The wave number of a train read off a line of gauges: the k of the
+    least-squares fit of the gauges' complex amplitudes (:func:`complex_amplitude`
+    over the whole periods from ``start`` to the record's end) by an incident
+    and a reflected wave that decay the way they run, Z(x) = A e^(-(mu + ik) x)
+    + B e^((mu + ik) x) (A, B complex, linear; k within 10% of ``k_guess`` and
+    mu from -0.05 to 0.1 /m on grids refined twice tenfold). Exact for such
+    trains; gauges with a NaN in the window are left out, NaN with fewer than
+    four (the fit has four real unknowns besides k and mu)."""
+    use = whole_periods(t, start, t[-1], period)
+    names = [n for n in records if use.any() and np.isfinite(records[n][use]).all()]
+    if len(names) < 4:
+        return math.nan
+    x = np.array([where[n] for n in names])
+    z = np.array([complex_amplitude(t[use], records[n][use], period) for n in names])
+
+    def misfit(k, mu):
+        # (K, M) grids: the residual of the best A, B for each pair (k, mu)
+        e = np.exp(-(mu[None, :, None] + 1j * k[:, None, None]) * x[None, None, :])
+        m = np.stack([e, 1.0 / e], axis=-1)                       # (K, M, G, 2)
+        mh = np.conj(np.swapaxes(m, -1, -2))
+        ab = np.linalg.solve(mh @ m, mh @ z[None, None, :, None])
+        return np.linalg.norm((m @ ab)[..., 0] - z, axis=-1)
+
+    k_lo, k_hi, mu_lo, mu_hi = 0.9 * k_guess, 1.1 * k_guess, -0.05, 0.1
+    for _ in range(3):
+        ks, mus = np.linspace(k_lo, k_hi, 41), np.linspace(mu_lo, mu_hi, 31)
+        i, j = np.unravel_index(np.argmin(misfit(ks, mus)), (len(ks), len(mus)))
+        dk, dmu = ks[1] - ks[0], mus[1] - mus[0]
+        k_lo, k_hi = ks[i] - 2 * dk, ks[i] + 2 * dk
+        mu_lo, mu_hi = mus[j] - 2 * dmu, mus[j] + 2 * dmu
+    return float(ks[i])
+
+
+def incident_along(t, records: dict, where: dict, k: float, period: float, starts: dict,
+                   min_periods: int = 3):
     """The incident wave along a line of gauges, the reflection taken out: for
     each pair of neighbouring gauges (in x) whose spacing is within Goda &
     Suzuki's range 0.05-0.45 L, :func:`incident_reflected` over the whole
     periods from ``starts[name]`` of the pair's farther gauge to the record's
-    end. Returns a list of dicts: the pair's names, its mid-point x, the
-    incident wave's height 2 |a_I| and the reflection |a_R| / |a_I| there."""
+    end. Near dl = L / 2 the separation is sensitive to k (|a_I| moves by about
+    -cot(k dl) dk dl / 2: +2.3% for k 1% low at dl = 0.42 L), so ``k`` should
+    be the train's own (:func:`train_wave_number`). Returns a list of dicts:
+    the pair's names, its mid-point x, the incident wave's height 2 |a_I| and
+    the reflection |a_R| / |a_I| there (NaN for a pair with fewer than
+    ``min_periods`` whole periods or a NaN in its window)."""
     length = 2.0 * math.pi / k
     names = sorted(records, key=lambda n: where[n])
     out = []
@@ -116,11 +156,13 @@ def incident_along(t, records: dict, where: dict, k: float, period: float, start
             continue
         use = whole_periods(t, starts[b], t[-1], period)
         e1, e2 = records[a][use], records[b][use]
-        if use.sum() == 0 or not (np.isfinite(e1).all() and np.isfinite(e2).all()):
-            continue
-        a_i, _, kr = incident_reflected(t[use], e1, e2, spacing, k, period)
-        out.append(dict(gauges=(a, b), x=0.5 * (where[a] + where[b]), incident=2.0 * a_i,
-                        reflection=kr))
+        pair = dict(gauges=(a, b), x=0.5 * (where[a] + where[b]), incident=math.nan,
+                    reflection=math.nan)
+        if (t[use][-1] - t[use][0] >= (min_periods - 0.5) * period if use.any() else False) \
+                and np.isfinite(e1).all() and np.isfinite(e2).all():
+            a_i, _, kr = incident_reflected(t[use], e1, e2, spacing, k, period)
+            pair.update(incident=2.0 * a_i, reflection=kr)
+        out.append(pair)
     return out
 
 

@@ -28,15 +28,15 @@ from parsph.io import read_attrs, read_probes  # noqa: E402
 from parsph.measure import wave_flume  # noqa: E402
 
 
-def rows(path):
-    r = wave_flume(path)
+def rows(path, r):
     par = read_attrs(path, "parameters")
     summary = read_attrs(path, "summary")
     mass = float(summary["mass_final"]) / float(summary["mass_initial"]) - 1.0
     base = dict(run=Path(path).name, dx=float(par["dx"]), H_dx=r["H"] / float(par["dx"]),
                 reflection=r.get("reflection"), decay_per_L=r["decay_per_wavelength"],
                 crossing_decay_per_L=r["crossing_decay_per_wavelength"],
-                incident_at_paddle=r["incident_at_paddle"],
+                incident_at_paddle=r["incident_at_paddle"], target_height=r["H"],
+                wave_number=r["wave_number"], wave_number_linear=2 * math.pi / r["L"],
                 mass_change=mass, seconds=float(summary["wall_seconds"]))
     nan = float("nan")
     for pair in r["along"]:
@@ -59,7 +59,8 @@ def main():
     ap.add_argument("--csv", help="table (default: wave_flume.csv beside the first run)")
     ap.add_argument("--plot", help="figure (default: wave_flume.png beside the first run)")
     args = ap.parse_args()
-    table = [row for path in args.runs for row in rows(path)]
+    measured = {path: wave_flume(path) for path in args.runs}
+    table = [row for path in args.runs for row in rows(path, measured[path])]
     print(f"{'run':24s} {'gauge':7s} {'x':>5s} {'H/dx':>5s} {'height':>7s} {'err':>7s} "
           f"{'period':>7s} {'crest':>6s} {'(th)':>6s} {'trough':>6s} {'(th)':>6s} {'Kr':>6s} "
           f"{'decay/L':>8s} {'mass':>9s} {'s':>7s}")
@@ -69,13 +70,14 @@ def main():
               f"{r['crest']:6.4f} {r['crest_theory']:6.4f} {r['trough']:6.4f} "
               f"{r['trough_theory']:6.4f} {r['reflection'] or float('nan'):6.3f} "
               f"{r['decay_per_L']:+8.4f} {r['mass_change']:+9.2e} {r['seconds']:7.1f}")
-    print("incident wave at the paddle (x = 0), extrapolated from the incident pairs, and "
-          "decay per L (incident; gauges' own heights):")
+    print("incident wave at the paddle (x = 0), extrapolated from the incident pairs; decay "
+          "per L (incident; gauges' own heights); the train's k against linear theory's:")
     for r in table:
         if r["gauge"] == "G1":
             print(f"  {r['run']:24s} {r['incident_at_paddle']:.4f} m "
-                  f"({r['incident_at_paddle'] / (r['height'] / (1 + r['height_error'])) - 1:+.3f}), "
-                  f"{r['decay_per_L']:.4f}; {r['crossing_decay_per_L']:+.4f}")
+                  f"({r['incident_at_paddle'] / r['target_height'] - 1:+.3f}), "
+                  f"{r['decay_per_L']:.4f}; {r['crossing_decay_per_L']:+.4f}; "
+                  f"k {r['wave_number'] / r['wave_number_linear'] - 1:+.4f}")
     out = args.csv or str(Path(args.runs[0]).with_name("wave_flume.csv"))
     with open(out, "w", newline="") as f:
         w = csv.DictWriter(f, fieldnames=list(table[0]))
@@ -89,7 +91,7 @@ def main():
                              squeeze=False)
     along = axes[-1, 0]
     for k, path in enumerate(args.runs):
-        m = wave_flume(path)
+        m = measured[path]
         colour = f"C{k}"
         g = [(v["x"], v["height"]) for n, v in m["gauges"].items() if n.startswith("G")]
         along.plot(*zip(*[(x, h / m["H"]) for x, h in g]), "o", color=colour, ms=4,
@@ -98,8 +100,8 @@ def main():
             along.plot([p["x"] for p in m["along"]], [p["incident"] / m["H"] for p in m["along"]],
                        "s", mfc="none", color=colour, ms=6, label="incident (pairs)")
             xs = np.linspace(0.0, max(x for x, _ in g), 50)
-            rate = -math.log(1.0 - m["decay_per_wavelength"]) / m["L"]
-            along.plot(xs, m["incident_at_paddle"] / m["H"] * np.exp(-rate * xs), "-",
+            along.plot(xs, m["incident_at_paddle"] / m["H"] * np.exp(-m["incident_decay_rate"] * xs),
+                       "-",
                        color=colour, lw=0.8)
     along.axhline(1.0, color="k", lw=0.6)
     along.set_xlabel("x, m")
@@ -107,7 +109,7 @@ def main():
     along.legend(fontsize=6, ncol=2, loc="lower left")
     for ax, path in zip(axes[:-1, 0], args.runs):
         probes = read_probes(path)
-        d = wave_flume(path)["d"]
+        d = measured[path]["d"]
         for name in ("G1", "G3", "G5"):
             if name in probes:
                 ax.plot(probes["time"], probes[name] - d, lw=0.8, label=name)

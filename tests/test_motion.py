@@ -367,6 +367,25 @@ def test_a_file_of_angles_with_a_wrong_table_is_refused(tmp_path):
     assert "motions.tank.axis: missing" in str(err.value)
 
 
+def test_a_file_of_angles_turns_about_its_axis_in_3d():
+    # the same table read for a 3D tank rolled about y: as the 3D rotation of
+    # the sine it samples, within the spline's error (bounds as in 2D)
+    from parsph.motion import RotationMotion, TableRotation, make_motion
+    case = load_case(CASES / "sloshing_3d.yaml", [
+        "motions.tank.kind=file", f"motions.tank.file={ROLL_TABLE}",
+        "motions.tank.pivot=[0.5,0.1,0.0]", "motions.tank.axis=[0,-1,0]", "time.end=1.0"])
+    m = make_motion(case.motions["tank"], 9.81, reach=0.8)
+    assert isinstance(m, TableRotation)
+    sine = RotationMotion(8.0, 2.0, 0.0, [0.5, 0.1, 0.0], 0.8, axis=[0.0, -1.0, 0.0])
+    pts = np.array([[0.0, 0.0, 0.0], [0.0, 0.2, 0.5], [1.0, 0.1, 0.5]])
+    for t in np.linspace(0.05, 1.1, 23):
+        np.testing.assert_allclose(m.place(pts, t), sine.place(pts, t), atol=1e-9)
+        np.testing.assert_allclose(m.point_velocity(pts, t), sine.point_velocity(pts, t),
+                                   atol=1e-5)
+        np.testing.assert_allclose(m.point_acceleration(pts, t),
+                                   sine.point_acceleration(pts, t), atol=5e-3)
+
+
 @pytest.mark.parametrize("case,sets,words", [
     ("sloshing.yaml", [], ["motions.tank.pivot: missing"]),
     ("sloshing_3d.yaml", ["motions.tank.pivot=[0.5,0.1,0.0]"],

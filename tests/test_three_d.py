@@ -440,3 +440,12 @@ def test_a_rolled_3d_tank_is_the_same_on_1_and_2_ranks(tmp_path, method):
     np.testing.assert_allclose(got, want, atol=1e-12)
     fluid = last["kind"] == 0
     assert np.isfinite(last["position"][fluid]).all()
+    # the water held: nothing removed, none of it below the turned floor
+    assert last["removed_count"] == 0 and fluid.sum() == (first["kind"] == 0).sum()
+    floor_normal = np.array([-math.sin(theta), 0.0, math.cos(theta)])
+    assert ((last["position"][fluid] - np.array([0.5, 0.1, 0.0])) @ floor_normal > 0.0).all()
+    # the snapshot's turned rectangles, which the 3D pictures draw
+    from parsph.plotting import wall_rectangles
+    motion = wall_lines(load_case(CASES / "sloshing_3d.yaml", ROLL_3D)).motions[0]
+    for turned, set_up in zip(wall_rectangles(outs[0], last), wall_rectangles(outs[0])):
+        np.testing.assert_allclose(turned, motion.place(set_up, t), atol=1e-12)

@@ -17,7 +17,7 @@ from parsph.config import CaseError, load_case
 from parsph.kernels.damping import relax_velocities
 from parsph.motion import wave_number
 from parsph.waves import (decay_per_wavelength, exponential_trend, incident_along,
-                          incident_reflected, stokes_second_amplitude,
+                          incident_reflected, train_wave_number, stokes_second_amplitude,
                           whole_periods, zero_up_crossing)
 
 H, T, D, G = 0.08, 1.4, 0.4, 9.81
@@ -70,13 +70,33 @@ def test_incident_along_a_flume_takes_the_reflection_out_of_a_decaying_train():
     # it, which Goda & Suzuki's constant amplitudes mix (the reflected wave's
     # growth the other way too): measured within 2.2e-3 of the heights, alpha
     # 4.7% low, the height at x = 0 0.3% low
-    alpha, w = 0.02, 2 * math.pi / T
+    w = 2 * math.pi / T
     t = np.arange(0.0, 20.0 * T, 0.02)
     where = {f"G{i}": float(i) for i in range(1, 7)}
-    records = {n: (H / 2 * np.exp(-alpha * x) * np.cos(w * t - K * x)
-                   + 0.1 * H / 2 * np.exp(-alpha * (12.0 - x)) * np.cos(w * t + K * x + 0.7))
-               for n, x in where.items()}
-    along = incident_along(t, records, where, K, T, dict.fromkeys(where, 2.0))
+    starts = dict.fromkeys(where, 2.0)
+
+    def train(alpha, k=K):
+        return {n: (H / 2 * np.exp(-alpha * x) * np.cos(w * t - k * x)
+                    + 0.1 * H / 2 * np.exp(-alpha * (12.0 - x)) * np.cos(w * t + k * x + 0.7))
+                for n, x in where.items()}
+    for p in incident_along(t, train(0.0), where, K, T, starts):
+        assert p["incident"] == pytest.approx(H, rel=1e-12)
+        assert p["reflection"] == pytest.approx(0.1, rel=1e-12)
+    # the separation at 0.42 L apart needs the train's own k: with linear
+    # theory's for a train 1% shorter in k it reads 2-3% high; read off the
+    # gauges by the fit of an incident and a reflected wave, k is the train's
+    # (to the fit's last grid, 5e-5 of k), with or without decay
+    shorter = train(0.0, 0.99 * K)
+    biased = incident_along(t, shorter, where, K, T, starts)
+    assert all(p["incident"] > 1.02 * H for p in biased)
+    k_train = train_wave_number(t, shorter, where, T, 2.0, K)
+    assert k_train == pytest.approx(0.99 * K, rel=1e-4)
+    for p in incident_along(t, shorter, where, k_train, T, starts):
+        assert p["incident"] == pytest.approx(H, rel=1e-3)
+    assert train_wave_number(t, train(0.02), where, T, 2.0, K) == pytest.approx(K, rel=1e-4)
+    alpha = 0.02
+    records = train(alpha)
+    along = incident_along(t, records, where, K, T, starts)
     assert [p["gauges"] for p in along] == [(f"G{i}", f"G{i + 1}") for i in range(1, 6)]
     for p in along:
         assert p["incident"] == pytest.approx(H * math.exp(-alpha * p["x"]), rel=3e-3)
@@ -84,9 +104,16 @@ def test_incident_along_a_flume_takes_the_reflection_out_of_a_decaying_train():
                                  np.array([p["incident"] for p in along]))
     assert h0 == pytest.approx(H, rel=5e-3)
     assert rate == pytest.approx(alpha, rel=0.1)
-    # a pair closer than 0.05 L or farther than 0.45 L apart is left out
-    assert incident_along(t, {"a": records["G1"], "b": records["G2"]}, {"a": 0.0, "b": 0.05},
-                          K, T, {"a": 2.0, "b": 2.0}) == []
+    # a pair closer than 0.05 L or farther than 0.45 L apart is left out; one
+    # with fewer than three whole periods or a NaN reads NaN
+    for spacing in (0.05, 1.2):
+        assert incident_along(t, {"a": records["G1"], "b": records["G2"]},
+                              {"a": 0.0, "b": spacing}, K, T, {"a": 2.0, "b": 2.0}) == []
+    late = incident_along(t, records, where, K, T, dict(starts, G2=t[-1] - 2.5 * T))
+    assert math.isnan(late[0]["incident"]) and math.isfinite(late[1]["incident"])
+    gap = dict(records, G3=np.where(t > 10.0, np.nan, records["G3"]))
+    pairs = incident_along(t, gap, where, K, T, starts)
+    assert [math.isnan(p["incident"]) for p in pairs] == [False, True, True, False, False]
 
 
 def test_decay_per_wavelength_of_an_exponential():
@@ -137,11 +164,12 @@ def test_the_wave_flume_against_theory(tmp_path):
     at G6 the steady train lasts three waves, whose crossings jitter), the
     height at G1 and G2 within 5% and 8% of H (measured -0.4% and -5.6%: the
     decay and the partial standing wave of the reflection), the incident
-    wave (the reflection taken out) at the first pair G1-G2 and extrapolated
-    to the paddle within 5% (measured -1.9% and +0.2%), the reflection of the
-    damping zone below 10% (measured 3.4%), the incident wave's decay per
-    wavelength below 5% (measured 3.6%; 7.0% at dx = 4 cm), no water lost,
-    and the energy the zone took out counted."""
+    wave (the reflection taken out, with the train's own k, 0.9% below linear
+    theory's) at the first pair G1-G2 and extrapolated to the paddle within
+    5% (measured -3.9% and -1.9%), the reflection of the damping zone below
+    10% (measured 3.4%), the incident wave's decay per wavelength below 5%
+    (measured 3.5% over these 15 s; 6.9% at dx = 4 cm), no water lost, and the
+    energy the zone took out counted."""
     if shutil.which("mpirun") is None:
         pytest.skip("no mpirun")
     out = tmp_path / "flume.h5"

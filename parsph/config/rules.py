@@ -63,7 +63,8 @@ def _check_dimension(case: CaseConfig, dim: int) -> None:
                             "blocks have no z): a 2D turn is in the plane")
         if m.axis is not None and not turns:
             raise CaseError(f"motions.{name}.axis: only a turning motion (rotation, a file "
-                            f"of angles) has an axis; this one is kind {m.kind!r}")
+                            f"of angles, which has a pivot) has an axis; this one is kind "
+                            f"{m.kind!r}" + (" without a pivot" if m.kind == "file" else ""))
         if turns and dim == 3 and m.axis is None:
             raise CaseError(f"motions.{name}.axis: missing; in 3D a turn is about the line "
                             "through the pivot along it ([a_x, a_y, a_z])")
@@ -74,7 +75,7 @@ def _check_dimension(case: CaseConfig, dim: int) -> None:
                                 "no direction")
         if turns and m.pivot is None:
             raise CaseError(f"motions.{name}.pivot: missing; a turning motion turns about it "
-                            "([x, y], m)")
+                            + ("([x, y, z], m)" if dim == 3 else "([x, y], m)"))
     for key, v in vectors:
         if v is not None and len(v) != dim:
             raise CaseError(f"{key} = {list(v)}: {len(v)} components in a {dim}D case; give "

@@ -16,6 +16,7 @@ Layout::
     /snapshots/NNNNNN      attrs: time, step, and the budgets at that time;
                            wall_shift (W, D), the walls' displacement, when walls move;
                            wall_start, wall_end, wall_normal (W, D) when some turn
+                           (3D: wall_edges (W, 2, 3), the rectangles' turned edges)
         position (N, 2)  velocity (N, 2)  density (N)  pressure (N)
         kind (N) int8    id (N) int64     build_position (N, 2)
         step_rates (N, 5)  (time.scheme kick_drift_kick: the rates carried to the
