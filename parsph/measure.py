@@ -485,7 +485,7 @@ def wave_flume(path, paddle="paddle") -> dict:
                                             if np.isfinite(hs).sum() >= 2 else math.nan)
     g_records = {n: probes[n] for n in where if n.startswith("G")}
     g_where = {n: where[n] for n in g_records}
-    # the train's own k (amplitude dispersion puts it 1-1.5% below linear
+    # the train's own k (amplitude dispersion puts it 0.6-1.2% below linear
     # theory's here), over whole periods once the train is at every G gauge
     k_train = (train_wave_number(t, g_records, g_where, T, max(starts[n] for n in g_records), k)
                if g_records else math.nan)

@@ -158,8 +158,8 @@ def incident_along(t, records: dict, where: dict, k: float, period: float, start
         e1, e2 = records[a][use], records[b][use]
         pair = dict(gauges=(a, b), x=0.5 * (where[a] + where[b]), incident=math.nan,
                     reflection=math.nan)
-        if (t[use][-1] - t[use][0] >= (min_periods - 0.5) * period if use.any() else False) \
-                and np.isfinite(e1).all() and np.isfinite(e2).all():
+        enough = use.any() and t[use][-1] - t[use][0] >= (min_periods - 0.5) * period
+        if enough and np.isfinite(e1).all() and np.isfinite(e2).all():
             a_i, _, kr = incident_reflected(t[use], e1, e2, spacing, k, period)
             pair.update(incident=2.0 * a_i, reflection=kr)
         out.append(pair)

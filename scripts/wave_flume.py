@@ -100,9 +100,8 @@ def main():
             along.plot([p["x"] for p in m["along"]], [p["incident"] / m["H"] for p in m["along"]],
                        "s", mfc="none", color=colour, ms=6, label="incident (pairs)")
             xs = np.linspace(0.0, max(x for x, _ in g), 50)
-            along.plot(xs, m["incident_at_paddle"] / m["H"] * np.exp(-m["incident_decay_rate"] * xs),
-                       "-",
-                       color=colour, lw=0.8)
+            trend = m["incident_at_paddle"] / m["H"] * np.exp(-m["incident_decay_rate"] * xs)
+            along.plot(xs, trend, "-", color=colour, lw=0.8)
     along.axhline(1.0, color="k", lw=0.6)
     along.set_xlabel("x, m")
     along.set_ylabel("height / H")
