@@ -22,9 +22,10 @@
 # --set physics.sound_speed_factor=14 (c0 = 46 m/s, about DualSPHysics' 45.2 m/s
 # for this case): with 32.9 m/s the front went through the box's top at its
 # impact (t = 0.35 s) at 2 cm; at 4 cm the higher c0 gave larger errors at H1
-# and H2 (docs/validation.md). The default dx = 4 cm has 8 430 fluid
-# and 25 800 wall particles (DualSPHysics' run of this case at dp = 4 cm, with
-# the depth rounded up to 0.56 m, has 10 850 and 25 067).
+# and H2 (docs/validation.md; those runs were of the column with a tunnel
+# through it, which the set-up no longer cuts). The default dx = 4 cm has
+# 9 750 fluid and 24 928 wall particles (DualSPHysics' run of this case at
+# dp = 4 cm, with the depth rounded up to 0.56 m, has 10 850 and 25 067).
 name: dam_break_3d
 time:
   end: 6.0

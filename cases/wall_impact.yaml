@@ -34,7 +34,11 @@
 # (run to 0.55 s) the arrival 2.460, the peak 1.70 (4% low).
 # Without the deficit (--set boundary.dry_deficit=false) the front rides
 # 1-1.5 h above the floor and hits the wall head on: a first-contact spike
-# of 10 rho g H at this dx, 3.0 at H / 120. Dummy walls
+# of 10 rho g H at this dx, 3.0 at H / 120. DualSPHysics 5.4 on the same
+# scene at this dx (DBC walls, its usual settings;
+# scripts/dualsphysics_wall_impact.py) reads 1.5 h off the wall a
+# first-contact spike of 12, a noise of 0.25 and a plateau 7% low, in 10.5
+# times parsph's run time. Dummy walls
 # (--set boundary.method=dummy --set boundary.dry_deficit=false) read the
 # pressure after the impact 33-40% high (docs/validation.md, "Wall loads",
 # has every method at three dx).

@@ -118,18 +118,22 @@ class WallLines:
     def closed_sides(self, tol: float) -> np.ndarray:
         """(W, 2, 2): for the low and high side of each edge of each wall (a
         segment's two ends; a rectangle's four sides, at their middles) 1.0
-        where it lies within ``tol`` of another wall (a corner, which the guard
-        closes) and -1.0 where it does not (a free end, which the guard rounds
-        off: water may go over it)."""
+        where it lies within ``tol`` of another wall whose dry side lies beyond
+        it (a tank's corner, which the guard closes), 0.0 where it meets
+        another wall the other way (an obstacle's edge, convex: the water
+        goes round it, the other wall's face covers it) and -1.0 where it meets
+        none (a free end, which the guard rounds off: water may go over it)."""
         out = -np.ones((len(self), 2, 2))
         for k in range(len(self)):
             a, e = self.starts[k], self.edges[k]
             for j in range(len(e)):
                 other = e[1 - j] if len(e) == 2 else np.zeros_like(a)
-                if self.meets_other(a + 0.5 * other, k, tol):
-                    out[k, j, 0] = 1.0
-                if self.meets_other(a + e[j] + 0.5 * other, k, tol):
-                    out[k, j, 1] = 1.0
+                for side, point, outward in ((0, a + 0.5 * other, -e[j]),
+                                             (1, a + e[j] + 0.5 * other, e[j])):
+                    if self.meets_other(point, k, tol, towards=outward):
+                        out[k, j, side] = 1.0
+                    elif self.meets_other(point, k, tol):
+                        out[k, j, side] = 0.0
         return out
 
     def meets_other(self, point, index: int, tol: float, towards=None) -> bool:
@@ -304,7 +308,10 @@ def surface_height(block, x: np.ndarray) -> np.ndarray:
 def behind_lines(pos: np.ndarray, lines: WallLines, clearance: float,
                  starts=None, ends=None) -> np.ndarray:
     """True for points closer than ``clearance`` to a wall's water side, or behind
-    it, within the wall's length: where no water particle may be. ``starts`` and
+    it, within the wall's length: where no water particle may be. A point
+    behind a wall with another wall between them, whose water side faces the
+    point, is not behind the far one: water in front of an obstacle's near
+    face lies behind the plane of its far face, and is water. ``starts`` and
     ``ends`` default to the walls as set up; other ones may only translate them
     (the normals and, in 3D, the edges are those as set up)."""
     starts = lines.starts if starts is None else starts
@@ -318,7 +325,34 @@ def behind_lines(pos: np.ndarray, lines: WallLines, clearance: float,
         for ab in edges[k]:
             t = (pos - a) @ ab / (ab @ ab)
             within &= (t >= 0.0) & (t <= 1.0)
-        out |= within
+        near = np.flatnonzero(within & ~out)
+        if len(near):
+            near = near[~_screened(pos[near], -d[near], k, lines, starts, edges)]
+        out[near] = True
+    return out
+
+
+def _screened(points: np.ndarray, depth: np.ndarray, k: int, lines: WallLines, starts,
+              edges) -> np.ndarray:
+    """True for the points (depth: how far behind wall k, along its normal) whose
+    path to wall k along its normal first goes through another wall from that
+    wall's water side."""
+    out = np.zeros(len(points), dtype=bool)
+    normal = lines.normals[k]
+    for m in range(len(lines)):
+        facing = float(normal @ lines.normals[m])
+        if m == k or abs(facing) < 1e-12:
+            continue
+        ahead = (points - starts[m]) @ lines.normals[m]     # > 0: on m's water side
+        t = -ahead / facing                                 # where the path meets m's plane
+        hit = (ahead > 0.0) & (t > 0.0) & (t < depth)
+        if not hit.any():
+            continue
+        at = points + t[:, None] * normal
+        for ab in edges[m]:
+            s = (at - starts[m]) @ ab / (ab @ ab)
+            hit &= (s >= 0.0) & (s <= 1.0)
+        out |= hit
     return out
 
 

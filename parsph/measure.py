@@ -361,9 +361,15 @@ def wall_impact(path) -> dict:
     the RMS of p* - the measured curve on the curve's samples; a NaN reading
     (no fluid at the probe) counts as a gap and is reported."""
     par = read_attrs(path, "parameters")
-    probes = read_probes(path)
     # H: the run's depth (the column's height above the floor)
-    g, rho0, depth = float(par["gravity"]), float(par["rho0"]), float(par["depth"])
+    return wall_impact_of(read_probes(path), float(par["gravity"]), float(par["rho0"]),
+                          float(par["depth"]))
+
+
+def wall_impact_of(probes: dict, g: float, rho0: float, depth: float) -> dict:
+    """:func:`wall_impact` of probe series ``{'time': (K,) s, 'S1'..'S4': (K,) Pa,
+    'F': (K, D)}`` (a parsph run's or another code's), g, rho0 and the column's
+    height ``depth`` (H)."""
     scale_t, scale_p = math.sqrt(g / depth), rho0 * g * depth
     t = probes["time"] * scale_t
     band = lobovsky_band()

@@ -21,6 +21,7 @@ Writes the table as CSV and a figure of the four gauges.
 from __future__ import annotations
 
 import argparse
+import csv
 import re
 import sys
 from pathlib import Path
@@ -150,12 +151,12 @@ def main(argv=None) -> int:
     rows = [compare(r, exp, args.until, args.wet) for r in runs]
     first = Path(args.runs[0] if args.runs else args.dualsphysics[0].partition(":")[0])
     here = first.parent if first.suffix else first
-    csv = Path(args.csv) if args.csv else here / "spheric_test2.csv"
-    keys = list(rows[0])
-    with open(csv, "w") as fh:
-        fh.write(",".join(keys) + "\n")
-        for row in rows:
-            fh.write(",".join(str(row[k]) for k in keys) + "\n")
+    table = Path(args.csv) if args.csv else here / "spheric_test2.csv"
+    with open(table, "w", newline="") as fh:
+        # (the run's label has commas: the csv module quotes it)
+        w = csv.DictWriter(fh, fieldnames=list(rows[0]))
+        w.writeheader()
+        w.writerows(rows)
     print(f"{'run':40s} {'to s':>5s} {'run s':>14s}  RMS H1    H2     H3     H4 (m)   "
           "arrival H3 H2 H1 (s)")
     for row in rows:
@@ -167,7 +168,7 @@ def main(argv=None) -> int:
     print(f"{'experiment':40s} {'':5s} {'':14s}  {'':27s}   {exp_arr}")
     png = Path(args.plot) if args.plot else here / "spheric_test2.png"
     plot(runs, exp, min(args.until, max(float(r["t"][-1]) for r in runs)), png)
-    print(csv)
+    print(table)
     print(png)
     return 0
 

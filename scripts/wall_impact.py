@@ -2,7 +2,8 @@
 """Wall loads of a dam break against a wall (Lobovsky et al. 2014, H = 0.3 m):
 the pressure probes S1-S4 of runs of cases/wall_impact.yaml against the experiment.
 
-    python scripts/wall_impact.py RUN.h5 [RUN2.h5 ...] [--csv T.csv] [--plot P.png]
+    python scripts/wall_impact.py RUN.h5 [RUN2.h5 ...] [--dualsphysics DIR[:THREADS] ...]
+                                  [--csv T.csv] [--plot P.png]
 
 For each run, in t* = t sqrt(g / H) and p* = p / (rho0 g H)
 (:func:`parsph.measure.wall_impact`): sensor 2's arrival (first at half the
@@ -15,12 +16,19 @@ difference to the measured curves of sensors 1, 3 and 4, the share of samples
 with no reading (NaN: no fluid at the probe), the largest horizontal force on
 the wall, and the run time. Writes the table as CSV and a figure of the four
 sensors with the band and the curves.
+
+``--dualsphysics`` adds runs of DualSPHysics on the same case
+(scripts/dualsphysics_wall_impact.py writes their probes.csv), measured the
+same way, twice: read at the wall's face and at 1.5 h off it (the reading
+DualSPHysics advises for its DBC walls); THREADS, the solver's OpenMP threads,
+goes into the table.
 """
 
 from __future__ import annotations
 
 import argparse
 import csv
+import re
 import sys
 from pathlib import Path
 
@@ -31,7 +39,8 @@ sys.path.insert(0, str(ROOT))
 
 from parsph.io import read_attrs  # noqa: E402
 from parsph.kernels.smoothing import KERNELS  # noqa: E402
-from parsph.measure import PLATEAU, lobovsky_curves, settings_label, wall_impact  # noqa: E402
+from parsph.measure import (PLATEAU, lobovsky_curves, settings_label, wall_impact,  # noqa: E402
+                            wall_impact_of)
 
 COLUMNS = ["run", "method", "formulation", "riemann_limiter", "alpha", "kernel", "h_over_dx",
            "dx_m", "H_over_dx", "density_diffusion", "arrival", "arrival_early",
@@ -68,6 +77,40 @@ def measure(path) -> dict:
     return row, r
 
 
+def dualsphysics_measure(spec: str) -> list:
+    """Two rows (the face's reading and 1.5 h off it) of a DualSPHysics run
+    folder ``DIR`` or ``DIR:THREADS`` (its probes.csv, Run.out, wall_seconds.txt)."""
+    folder, _, threads = str(spec).partition(":")
+    folder = Path(folder)
+    for name in ("probes.csv", "Run.out"):
+        if not (folder / name).is_file():
+            sys.exit(f"{folder / name}: no such file (run scripts/dualsphysics_wall_impact.py "
+                     f"run, or its probes command on a finished run)")
+    table = np.genfromtxt(folder / "probes.csv", delimiter=",", names=True)
+    text = (folder / "Run.out").read_text(errors="replace")
+    dp = float(re.search(r"^Dp=([-+0-9.eE]+)", text, re.M).group(1))
+    h = float(re.search(r"^KernelH=([-+0-9.eE]+)", text, re.M).group(1))
+    seconds_file = folder / "wall_seconds.txt"
+    seconds = float(seconds_file.read_text()) if seconds_file.is_file() else np.nan
+    rows = []
+    for suffix, where in (("", "at the face"), ("_standoff", "1.5 h off the wall")):
+        probes = {"time": table["t_s"], **{s: table[s + suffix] for s in ("S1", "S2", "S3", "S4")}}
+        r = wall_impact_of(probes, 9.81, 1000.0, 0.3)
+        row = {"run": f"DualSPHysics DBC, dx {dp * 1000:g} mm, read {where}",
+               "method": "DualSPHysics DBC", "formulation": "standard", "riemann_limiter": np.nan,
+               "alpha": 0.01, "kernel": "wendland_c2", "h_over_dx": h / dp, "dx_m": dp,
+               "H_over_dx": 0.3 / dp, "density_diffusion": 0.1,
+               **{k: r[k] for k in ("arrival", "peak", "peak_time", "plateau", "band_plateau",
+                                    "inside_share", "noise", "S2_nan_share")},
+               **{k: r["timing"][k] for k in ("arrival_early", "arrival_late", "peak_low",
+                                              "peak_high", "peak_time_median")},
+               **{f"{s}_rms": r.get(f"{s}_rms", np.nan) for s in ("S1", "S3", "S4")},
+               "force_max_N_per_m": np.nan, "run_seconds": seconds,
+               "ranks": int(threads) if threads else np.nan}
+        rows.append((row, r))
+    return rows
+
+
 def plot(results: list, path) -> None:
     import matplotlib
     matplotlib.use("Agg")
@@ -78,7 +121,10 @@ def plot(results: list, path) -> None:
     for ax, name in zip(axes.ravel(), ("S1", "S2", "S3", "S4")):
         for row, r in results:
             if name in r:
-                ax.plot(r["t"], r[name], lw=0.7, alpha=0.8, label=row["run"])
+                # another code's runs under parsph's
+                other = row["method"].startswith("DualSPHysics")
+                ax.plot(r["t"], r[name], lw=0.7, alpha=0.6 if other else 0.9,
+                        zorder=2 if other else 3, label=row["run"])
         # the experiment drawn over the runs, whose noise would hide it
         if name == "S2":
             ax.fill_between(band["t"], band["low"], band["high"], color="0.3", alpha=0.45,
@@ -103,14 +149,21 @@ def plot(results: list, path) -> None:
 
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("runs", nargs="+", type=Path, help="parsph output files of cases/wall_impact.yaml")
+    ap.add_argument("runs", nargs="*", type=Path, help="parsph output files of cases/wall_impact.yaml")
+    ap.add_argument("--dualsphysics", nargs="*", default=[], metavar="DIR[:THREADS]",
+                    help="DualSPHysics run folders of scripts/dualsphysics_wall_impact.py")
     ap.add_argument("--csv", type=Path, help="table (default: wall_impact.csv beside the first run)")
     ap.add_argument("--plot", type=Path, help="figure (default: wall_impact.png beside the first run)")
     args = ap.parse_args(argv)
     for p in args.runs:
         if not p.is_file():
             ap.error(f"{p}: no such file")
+    if not args.runs and not args.dualsphysics:
+        ap.error("give a parsph run or --dualsphysics DIR")
     results = [measure(p) for p in args.runs]
+    for spec in args.dualsphysics:
+        results += dualsphysics_measure(spec)
+    first = args.runs[0] if args.runs else Path(args.dualsphysics[0].partition(":")[0]) / "x"
     print(f"{'run':62s} {'arrival':>8s} {'peak':>6s} {'t_peak':>6s} {'plateau':>8s} "
           f"{'inside':>6s} {'noise':>6s} {'S1':>6s} {'S3':>6s} {'S4':>6s} {'NaN':>5s} {'s':>7s}")
     for row, _ in results:
@@ -122,13 +175,13 @@ def main(argv=None) -> int:
     print(f"{'experiment (band)':62s} {t['arrival_early']:.3f}-{t['arrival_late']:.3f} "
           f"{t['peak_low']:.2f}-{t['peak_high']:.2f} {t['peak_time_median']:6.3f} "
           f"{t['band_plateau']:8.3f}")
-    out_csv = args.csv or args.runs[0].with_name("wall_impact.csv")
+    out_csv = args.csv or first.with_name("wall_impact.csv")
     with open(out_csv, "w", newline="") as fh:
         w = csv.DictWriter(fh, fieldnames=COLUMNS)
         w.writeheader()
         for row, _ in results:
             w.writerow(row)
-    out_png = args.plot or args.runs[0].with_name("wall_impact.png")
+    out_png = args.plot or first.with_name("wall_impact.png")
     plot(results, out_png)
     print(out_csv)
     print(out_png)

@@ -175,6 +175,34 @@ def test_dry_deficit_starts_only_dry_walls_below_rest_density():
     assert (dry.walls.rho >= par.rho0 - rows_from(1) * (1 + 1e-12)).all()
 
 
+def test_dry_deficit_leaves_an_obstacles_edges_alone():
+    # SPHERIC Test 2 in 3D (dx = 4 cm, h = 6 cm): the box's faces are dry at
+    # the start. On its front face (x = 0.8245 m, 0.403 m wide, 0.161 m high)
+    # the first layer keeps its deficit only farther than 2h from the face's
+    # convex edges (its sides and its top: water leaves the face there), and
+    # by its foot, where it meets the floor (a corner, as in a tank); every
+    # particle of the box's top, no wider than 4h, is within 2h of an edge
+    plain = build_scene(load_case(CASES / "dam_break_3d.yaml", []))
+    dry = build_scene(load_case(CASES / "dam_break_3d.yaml", ["boundary.dry_deficit=true"]))
+    names = list(dry.lines.names)
+    deficit = plain.walls.rho - dry.walls.rho
+    x, y, z = dry.walls.pos.T
+    support = dry.par.support
+    front = (dry.walls.wall == names.index("box (x_max)")) & np.isclose(x, 0.8245 - 0.5 * 0.04) \
+        & (z > 0.0)
+    inner = front & (y > 0.2985 + support) & (y < 0.7015 - support) & (z < 0.161 - support)
+    assert inner.sum() >= 2 and (front & ~inner).sum() >= 10
+    assert (deficit[inner] > 0.1 * dry.par.rho0).all()
+    assert (deficit[front & ~inner] == 0.0).all()
+    box = np.isin(dry.walls.wall, [k for k, n in enumerate(names) if n.startswith("box")])
+    top = box & np.isclose(z, z[box].max())   # the first layer under the top
+    assert top.sum() > 10 and (deficit[top] == 0.0).all()
+    # the tank's dry floor ahead of the water keeps it
+    floor = (dry.walls.wall == names.index("tank (bottom)")) & np.isclose(z, -0.02) \
+        & (x > 1.2) & (x < 1.8) & (y > 0.2) & (y < 0.8)
+    assert floor.sum() > 20 and (deficit[floor] > 0.1 * dry.par.rho0).all()
+
+
 def test_dry_deficit_is_for_dynamic_walls_only():
     # the wall-impact case sets it; another method ignores it, as methods ignore
     # each other's keys, and its walls start as they always did

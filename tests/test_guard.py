@@ -119,6 +119,35 @@ def test_wall_passage_leaves_a_free_end_open():
     assert found == pytest.approx(0.004)
 
 
+def test_wall_passage_goes_round_an_obstacles_edge():
+    # a block on the floor, 0.4-0.6 m long and 0.1 m high: its left face meets
+    # its top at a convex edge (0: neither extended nor cut), the floor at a
+    # corner (1). Water on the top 2 mm above it that moves 5 mm past the left
+    # face's plane stays outside the block and is no crossing; water that goes
+    # through the left face 2 mm below the edge, or through the top 2 mm in
+    # from the edge, is
+    from parsph.geometry import WallLines
+    starts = np.array([[0.4, 0.0], [0.4, 0.1], [0.0, 0.0]])
+    ends = np.array([[0.4, 0.1], [0.6, 0.1], [1.0, 0.0]])
+    normals = np.array([[-1.0, 0.0], [0.0, 1.0], [0.0, 1.0]])
+    lines = WallLines(starts=starts, ends=ends, normals=normals,
+                      names=("left face", "top", "floor"), motion=np.array([-1, -1, -1]),
+                      motions=())
+    closed = lines.closed_sides(0.003)
+    assert closed[0, 0].tolist() == [1.0, 0.0]     # the left face: foot, edge
+    assert closed[1, 0].tolist() == [0.0, -1.0]    # the top: the edge, its free far end
+    outside = (np.array([[0.398, 0.102]]), np.array([[0.405, 0.102]]))
+    through_face = (np.array([[0.398, 0.098]]), np.array([[0.405, 0.098]]))
+    through_top = (np.array([[0.402, 0.102]]), np.array([[0.402, 0.095]]))
+    for (p0, p1), crossed in ((outside, 0.0), (through_face, 0.005), (through_top, 0.005)):
+        *_, found, i, w = _passage(1, p0, p1, starts, ends, starts, ends, normals, 0.003,
+                                   closed)
+        assert found == pytest.approx(crossed)
+    # closed as a tank's corner, the left face would have caught the first
+    *_, found, i, w = _passage(1, *outside, starts, ends, starts, ends, normals, 0.003)
+    assert found == pytest.approx(0.005)
+
+
 def test_wall_passage_in_the_frame_of_a_moving_wall():
     # a plate at x = 0 moves right by 3 mm in the step: water 1 mm in front of it
     # that moves 1 mm is overtaken (1 mm behind the plate at the end); water that

@@ -5,6 +5,7 @@ effect on the run."""
 import math
 import os
 import shutil
+import subprocess
 import sys
 
 import h5py
@@ -264,3 +265,112 @@ def test_wall_impact_against_the_experiments_band(tmp_path):
     mean, noise = probe_noise(out, PLATEAU[0] * to_seconds, PLATEAU[1] * to_seconds)["S2"]
     assert mean == pytest.approx(r["plateau"], rel=0.02)
     assert noise == pytest.approx(r["noise"], rel=0.05)
+
+
+def _dualsphysics_folder(folder, signals, dp=0.005, b=162565.7, gamma=7.0):
+    """A DualSPHysics run folder as the solver leaves it (Run.out's constants and
+    a mesh gauge per sensor, 7 standoffs), its densities from pressures
+    ``signals[name](t) -> (face, standoff)`` (Pa) through its equation of state."""
+    folder.mkdir()
+    (folder / "Run.out").write_text(
+        f"Dp={dp}\nKernelH={2 * dp:.6f}  (CoefficientH=1.41421; H/Dp=2)\nCteB={b}\n"
+        f"Gamma={gamma}\nRhopZero=1000\n")
+    t = np.arange(0.0, 1.25, 0.0005)
+    for name, signal in signals.items():
+        face, off = signal(t)
+        rho = [np.where(np.isfinite(p), 1000.0 * (1.0 + np.nan_to_num(p) / b) ** (1.0 / gamma), 0.0)
+               for p in (face, off)]
+        lines = ["Format;DataName;Npt1;Npt2", "JMeshTDatas-200817;Rhop;1;7",
+                 "time [s];" + ";".join(f"v(0:{k}:0)" for k in range(7))]
+        for i in range(len(t)):
+            values = [rho[0][i]] + [rho[0][i]] * 5 + [rho[1][i]]
+            lines.append(f"{t[i]:.12E};" + ";".join(f"{v:.7E}" for v in values))
+        (folder / f"GaugesMesh_{name}_Rhop.csv").write_text("\n".join(lines) + "\n")
+    (folder / "wall_seconds.txt").write_text("12.5\n")
+
+
+def test_a_dualsphysics_run_is_measured_as_a_parsph_run(tmp_path):
+    """scripts/dualsphysics_wall_impact.py turns the solver's gauges into
+    pressures through the run's equation of state (probes.csv: the face and
+    1.5 h off it), and scripts/wall_impact.py --dualsphysics measures them
+    with parsph's measures: a gauge reading the experiment's own median reads
+    its arrival, peak and plateau, inside the band all the time; one reading
+    half of it a plateau of half; a dry gauge (density 0) is a gap."""
+    import dualsphysics_wall_impact as dsph
+    import wall_impact as script
+    from parsph.measure import lobovsky_band, lobovsky_curves
+    band, curves = lobovsky_band(), lobovsky_curves()
+    to_star, scale = math.sqrt(9.81 / 0.3), 1000.0 * 9.81 * 0.3
+
+    def median(t):
+        p = np.interp(t * to_star, band["t"], band["median"], left=np.nan) * scale
+        return p, 0.5 * p
+
+    def curve(name):
+        return lambda t: (np.interp(t * to_star, *curves[name]) * scale,) * 2
+
+    folder = tmp_path / "dsph"
+    _dualsphysics_folder(folder, {"S1": curve("S1"), "S2": median, "S3": curve("S3"),
+                                  "S4": curve("S4")})
+    table = np.genfromtxt(dsph.write_probes(folder), delimiter=",", names=True)
+    # the equation of state inverted: the pressures come back to what eight
+    # digits of density hold (7 B 1e-8 = 0.01 Pa a digit; rho g H is 2943 Pa)
+    t = table["t_s"]
+    np.testing.assert_allclose(table["S2"], median(t)[0], rtol=1e-5, atol=0.1)
+    assert np.isnan(table["S2"][t * to_star < band["t"][0]]).all()
+    (face, face_r), (off, off_r) = script.dualsphysics_measure(f"{folder}:2")
+    timing = face_r["timing"]
+    assert face["run_seconds"] == 12.5 and face["ranks"] == 2 and face["H_over_dx"] == 60
+    assert timing["arrival_early"] <= face["arrival"] <= timing["arrival_late"]
+    assert face["peak"] == pytest.approx(band["median"][band["t"] < 3].max(), rel=1e-3)
+    assert face["plateau"] == pytest.approx(face["band_plateau"], rel=1e-3)
+    assert face["inside_share"] == 1.0 and face["noise"] < 0.01
+    # the curves come back but for what the 0.5 ms sampling misses of their
+    # spikes (S1's, narrower than a sample, the most)
+    assert max(face["S3_rms"], face["S4_rms"]) < 0.01 and face["S1_rms"] < 0.25
+    assert off["plateau"] == pytest.approx(0.5 * face["band_plateau"], rel=1e-3)
+    # the script's table and figure, for the folder alone
+    r = subprocess.run([sys.executable, ROOT / "scripts" / "wall_impact.py", "--dualsphysics",
+                        folder, "--csv", tmp_path / "t.csv", "--plot", tmp_path / "p.png"],
+                       capture_output=True, text=True)
+    assert r.returncode == 0, r.stderr
+    assert "DualSPHysics DBC, dx 5 mm, read at the face" in r.stdout
+    assert (tmp_path / "p.png").stat().st_size > 0
+
+
+def test_the_dualsphysics_case_is_parsphs_scene():
+    """The definition written for DualSPHysics holds parsph's case: with
+    GenCase's lattice (points at pointref + k dp, both ends of a box filled)
+    the water is 120 x 60 particles at dp = 5 mm from dp / 2 off the faces, the
+    wall particles 4 layers from dp / 2 behind them, and the sensors on the
+    downstream wall's face; a dp that does not divide the tank is refused."""
+    import xml.etree.ElementTree as ET
+    import dualsphysics_wall_impact as dsph
+    dp = 0.005
+    root = ET.fromstring(dsph.definition(dp, 1.25))
+    ref = root.find(".//definition/pointref")
+    x_ref = float(ref.get("x"))
+
+    def centres(box):
+        p, s = box.find("point"), box.find("size")
+        a = np.array([float(p.get("x")), float(p.get("z"))])
+        b = a + np.array([float(s.get("x")), float(s.get("z"))])
+        k0 = np.ceil((a - x_ref) / dp - 1e-6)
+        k1 = np.floor((b - x_ref) / dp + 1e-6)
+        return x_ref + k0 * dp, x_ref + k1 * dp, (k1 - k0 + 1).astype(int)
+
+    walls, void, water = root.findall(".//mainlist/drawbox")
+    lo, hi, n = centres(water)
+    np.testing.assert_allclose(lo, [0.0025, 0.0025]) and np.testing.assert_allclose(hi, [0.5975, 0.2975])
+    assert list(n) == [120, 60]
+    w_lo, w_hi, _ = centres(walls)
+    v_lo, v_hi, _ = centres(void)
+    np.testing.assert_allclose(w_lo, [-0.0175, -0.0175])          # 4 layers behind x = 0, z = 0
+    np.testing.assert_allclose([w_hi[0], v_hi[0]], [1.6275, 1.6075])   # and behind x = 1.61
+    np.testing.assert_allclose(v_lo, [0.0025, 0.0025])
+    assert v_hi[1] > w_hi[1]                                      # open top
+    at = {m.get("name"): (float(m.find("point").get("x")), float(m.find("point").get("z")))
+          for m in root.findall(".//gauges/mesh")}
+    assert at == {"S1": (1.61, 0.003), "S2": (1.61, 0.015), "S3": (1.61, 0.03), "S4": (1.61, 0.08)}
+    with pytest.raises(ValueError, match="does not divide"):
+        dsph.definition(0.007, 1.25)

@@ -83,9 +83,10 @@ def wall_passage(dim):
     whose path, in the wall's frame, crossed the wall moved ``depth`` to its
     dry side within the wall (extended by ``depth`` beyond each side that
     ``closed`` (W, 2, 2: edge, low or high side) marks with 1, so that a
-    corner is closed, and shortened by ``depth`` at a side it marks with -1,
-    a free end: water going over the top of an open tank's side may land on
-    the wall's top within that depth):
+    tank's corner is closed, as it is at a side marked 0, an obstacle's edge,
+    where water beyond the edge is outside the obstacle, and shortened by
+    ``depth`` at a side it marks with -1, a free end: water going over the
+    top of an open tank's side may land on the wall's top within that depth):
     ``crossed`` is how far behind the wall it ended (0 and -1 when none). Compiled per D (:func:`parsph.kernels.by_dimension`):
     the second edge exists only in 3D."""
 

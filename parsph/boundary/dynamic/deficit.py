@@ -29,14 +29,21 @@ from ...neighbour_lists import VerletList
 from ...particles import ParticleSet
 
 
-def _frame(normal: np.ndarray) -> np.ndarray:
-    """Rows: the tangent direction(s), then the normal (an orthonormal frame)."""
-    if len(normal) == 2:
-        return np.array([[normal[1], -normal[0]], normal])
-    axis = np.eye(3)[int(np.argmin(np.abs(normal)))]
-    first = axis - (axis @ normal) * normal
-    first /= np.linalg.norm(first)
-    return np.array([first, np.cross(normal, first), normal])
+def _frames(normals: np.ndarray) -> np.ndarray:
+    """Per unit normal (n, D), an orthonormal frame (n, D, D): rows the tangent
+    direction(s), then the normal."""
+    n, dim = normals.shape
+    if dim == 2:
+        return np.stack([np.stack([normals[:, 1], -normals[:, 0]], -1), normals], 1)
+    axis = np.eye(3)[np.argmin(np.abs(normals), axis=1)]
+    first = axis - np.sum(axis * normals, axis=1)[:, None] * normals
+    first /= np.linalg.norm(first, axis=1)[:, None]
+    return np.stack([first, np.cross(normals, first), normals], 1)
+
+
+#: lattice points tested at once (bounds the memory of the set-up: a few
+#: tens of MB)
+CHUNK_POINTS = 1 << 20
 
 
 def full_share(walls: ParticleSet, lines, par) -> np.ndarray:
@@ -54,14 +61,21 @@ def full_share(walls: ParticleSet, lines, par) -> np.ndarray:
     clearance = 0.5 * dx * (1.0 - 1e-6)
     n = walls.n_owned
     out = np.zeros(n)
-    for i in range(n):
-        points = walls.pos[i] + grid @ _frame(walls.normal[i])
-        k = int(walls.wall[i])
+    chunk = max(1, CHUNK_POINTS // len(grid))
+    for first in range(0, n, chunk):
+        rows = slice(first, min(first + chunk, n))
+        k = walls.wall[rows].astype(np.int64)
+        # (particles, lattice points, D): the lattice turned into each normal's frame
+        points = walls.pos[rows, None, :] + np.einsum("gd,nde->nge", grid,
+                                                      _frames(walls.normal[rows]))
         # in front of its own wall, unbounded: beyond a corner, outside the tank
         # (in front of no wall's segment) is not water
-        ahead = (points - lines.starts[k]) @ lines.normals[k] > clearance
-        water = ahead & ~behind_lines(points, lines, clearance)
-        out[i] = weights[water].sum()
+        ahead = np.einsum("ngd,nd->ng", points - lines.starts[k][:, None, :],
+                          lines.normals[k]) > clearance
+        dry = behind_lines(points.reshape(-1, dim), lines, clearance).reshape(ahead.shape)
+        # each particle's own sum of its points (the same sums, in the same order,
+        # as one particle at a time)
+        out[rows] = [weights[water].sum() for water in ahead & ~dry]
     return par.rho0 * dx ** dim * out
 
 
@@ -81,9 +95,11 @@ def water_share(walls: ParticleSet, fluid: ParticleSet, par) -> np.ndarray:
     return np.bincount(rows, weights=fluid.mass[cols] * w, minlength=n)
 
 
-def near_free_end(walls: ParticleSet, lines, par) -> np.ndarray:
+def near_open_edge(walls: ParticleSet, lines, par) -> np.ndarray:
     """True for the owned wall particles within 2h of a wall's free end (one
-    meeting no other wall: the top of an open tank's side)."""
+    meeting no other wall: the top of an open tank's side) or of a convex
+    edge (an obstacle's: where the wall meets another that turns away from
+    the water)."""
     closed = lines.closed_sides(par.wall_spacing)
     n = walls.n_owned
     out = np.zeros(n, dtype=bool)
@@ -92,17 +108,19 @@ def near_free_end(walls: ParticleSet, lines, par) -> np.ndarray:
         for j, edge in enumerate(lines.edges[k]):
             length = float(np.linalg.norm(edge))
             along = float((walls.pos[i] - lines.starts[k]) @ edge) / length
-            out[i] |= (closed[k, j, 0] < 0 and along < par.support) or \
-                (closed[k, j, 1] < 0 and along > length - par.support)
+            out[i] |= (closed[k, j, 0] <= 0 and along < par.support) or \
+                (closed[k, j, 1] <= 0 and along > length - par.support)
     return out
 
 
 def dry_deficit(walls: ParticleSet, fluid: ParticleSet, lines, par) -> np.ndarray:
     """How far below its start density each owned wall particle begins (>= 0).
-    None within 2h of a wall's free end: water reaches those as a jet or drops
-    over the end, not as a layer over the wall, never gives them a full share,
-    and would go over the end with nothing to push it back (the wall impact's
-    run-up falling back onto the top of the downstream wall at dx = H / 120)."""
+    None within 2h of a wall's free end or of an obstacle's edge: water
+    reaches those as a jet or drops over the end, or leaves the wall there as
+    a jet over the edge, not as a layer over the wall, never gives them a full
+    share, and would go over the end with nothing to push it back (the wall
+    impact's run-up falling back onto the top of the downstream wall at
+    dx = H / 120; the water over the box of SPHERIC Test 2 in 3D)."""
     deficit = np.maximum(full_share(walls, lines, par) - water_share(walls, fluid, par), 0.0)
-    deficit[near_free_end(walls, lines, par)] = 0.0
+    deficit[near_open_edge(walls, lines, par)] = 0.0
     return deficit
