@@ -51,6 +51,15 @@ COLUMN = (0.6, 0.3)         # length, height (m)
 LAYERS = 4
 GAUGE_DT = 0.0005           # s, parsph's case: probes.interval
 STANDOFF_STEPS = 7          # the standoffs 0, dp / 2, ..., 3 dp (1.5 h with h = 2 dp)
+GRAVITY, RHO0 = 9.81, 1000.0
+#: the solver's parameters (TimeMax: the run's end time, set per run)
+PARAMETERS = {
+    "SavePosDouble": 0, "Boundary": 1, "StepAlgorithm": 2, "Kernel": 2,
+    "ViscoTreatment": 1, "Visco": 0.01, "ViscoBoundFactor": 1, "DensityDT": 2,
+    "DensityDTvalue": 0.1, "Shifting": 0, "RigidAlgorithm": 1, "FtPause": 0.0,
+    "CoefDtMin": 0.05, "DtIni": 0, "DtMin": 0, "DtFixed": 0, "DtFixedFile": "NONE",
+    "DtAllParticles": 0, "TimeMax": None, "TimeOut": 0.02, "RhopOutMin": 700, "RhopOutMax": 1300,
+    "MinFluidStop": 0}
 
 
 def _box(x0, z0, x1, z1, fill="solid") -> str:
@@ -65,11 +74,8 @@ def definition(dp: float, tmax: float) -> str:
     length, height = TANK
     half = 0.5 * dp
     outer = half + (LAYERS - 1) * dp          # the outermost layer's centre behind a face
-    n_x, n_z = round(length / dp), round(height / dp)
-    if abs(n_x * dp - length) > 1e-9 or abs(round(COLUMN[0] / dp) * dp - COLUMN[0]) > 1e-9 \
-            or abs(round(COLUMN[1] / dp) * dp - COLUMN[1]) > 1e-9 or abs(n_z * dp - height) > 1e-9:
+    if any(abs(round(size / dp) * dp - size) > 1e-9 for size in TANK + COLUMN):
         raise ValueError(f"dp = {dp} m does not divide the tank and the column")
-    h = 2.0 * dp
     # the lattice: points at dp / 2 + k dp, so the faces x = 0, x = 1.61, z = 0 lie
     # half-way between wall and water
     ref = -outer
@@ -82,13 +88,7 @@ def definition(dp: float, tmax: float) -> str:
             f'<size2 length="{(STANDOFF_STEPS - 1) * half:.6g}" distpt="{half:.6g}" />'
             '<outputdata value="rhop" /><outputfmt value="csv" />'
             '<kclimit value="0.1" /><kcdummy value="0" /></mesh>')
-    params = {
-        "SavePosDouble": 0, "Boundary": 1, "StepAlgorithm": 2, "Kernel": 2,
-        "ViscoTreatment": 1, "Visco": 0.01, "ViscoBoundFactor": 1, "DensityDT": 2,
-        "DensityDTvalue": 0.1, "Shifting": 0, "RigidAlgorithm": 1, "FtPause": 0.0,
-        "CoefDtMin": 0.05, "DtIni": 0, "DtMin": 0, "DtFixed": 0, "DtFixedFile": "NONE",
-        "DtAllParticles": 0, "TimeMax": tmax, "TimeOut": 0.02, "RhopOutMin": 700,
-        "RhopOutMax": 1300, "MinFluidStop": 0}
+    params = PARAMETERS | {"TimeMax": tmax}   # (in its place: a dict keeps its keys' order)
     lines = "\n".join(f'            <parameter key="{k}" value="{v}" />' for k, v in params.items())
     return f"""<?xml version="1.0" encoding="UTF-8" ?>
 <!-- Lobovsky et al. (2014), H = 0.3 m, 2D: parsph's cases/wall_impact.yaml for DualSPHysics 5.4,
@@ -96,8 +96,8 @@ def definition(dp: float, tmax: float) -> str:
 <case>
     <casedef>
         <constantsdef>
-            <gravity x="0" y="0" z="-9.81" />
-            <rhop0 value="1000" />
+            <gravity x="0" y="0" z="-{GRAVITY:g}" />
+            <rhop0 value="{RHO0:g}" />
             <rhopgradient value="2" />
             <hswl value="0" auto="true" />
             <gamma value="7" />

@@ -28,7 +28,6 @@ from __future__ import annotations
 
 import argparse
 import csv
-import re
 import sys
 from pathlib import Path
 
@@ -42,11 +41,23 @@ from parsph.kernels.smoothing import KERNELS  # noqa: E402
 from parsph.measure import (PLATEAU, lobovsky_curves, settings_label, wall_impact,  # noqa: E402
                             wall_impact_of)
 
+sys.path.insert(0, str(ROOT / "scripts"))
+import dualsphysics_wall_impact as dsph  # noqa: E402
+
 COLUMNS = ["run", "method", "formulation", "riemann_limiter", "alpha", "kernel", "h_over_dx",
            "dx_m", "H_over_dx", "density_diffusion", "arrival", "arrival_early",
            "arrival_late", "peak", "peak_low", "peak_high", "peak_time", "peak_time_median",
            "plateau", "band_plateau", "inside_share", "noise", "S1_rms", "S3_rms", "S4_rms",
            "S2_nan_share", "force_max_N_per_m", "run_seconds", "ranks"]
+
+
+def _measured(r: dict) -> dict:
+    """The table's columns of :func:`parsph.measure.wall_impact`'s measures."""
+    return {**{k: r[k] for k in ("arrival", "peak", "peak_time", "plateau", "band_plateau",
+                                 "inside_share", "noise", "S2_nan_share")},
+            **{k: r["timing"][k] for k in ("arrival_early", "arrival_late", "peak_low",
+                                           "peak_high", "peak_time_median")},
+            **{f"{s}_rms": r.get(f"{s}_rms", np.nan) for s in ("S1", "S3", "S4")}}
 
 
 def measure(path) -> dict:
@@ -65,12 +76,7 @@ def measure(path) -> dict:
            "riemann_limiter": eta if formulation == "riemann" else np.nan,
            "alpha": alpha if formulation == "standard" else np.nan, "kernel": kernel,
            "h_over_dx": h_over_dx, "dx_m": dx, "H_over_dx": 0.3 / dx,
-           "density_diffusion": float(par["delta"]),
-           **{k: r[k] for k in ("arrival", "peak", "peak_time", "plateau", "band_plateau",
-                                "inside_share", "noise", "S2_nan_share")},
-           **{k: r["timing"][k] for k in ("arrival_early", "arrival_late", "peak_low",
-                                          "peak_high", "peak_time_median")},
-           **{f"{s}_rms": r.get(f"{s}_rms", np.nan) for s in ("S1", "S3", "S4")},
+           "density_diffusion": float(par["delta"]), **_measured(r),
            "force_max_N_per_m": (float(np.nanmax(r["F"][:, 0])) if "F" in r
                                  and np.isfinite(r["F"][:, 0]).any() else np.nan),
            "run_seconds": float(summary.get("wall_seconds", np.nan)), "ranks": ranks}
@@ -87,24 +93,19 @@ def dualsphysics_measure(spec: str) -> list:
             sys.exit(f"{folder / name}: no such file (run scripts/dualsphysics_wall_impact.py "
                      f"run, or its probes command on a finished run)")
     table = np.genfromtxt(folder / "probes.csv", delimiter=",", names=True)
-    text = (folder / "Run.out").read_text(errors="replace")
-    dp = float(re.search(r"^Dp=([-+0-9.eE]+)", text, re.M).group(1))
-    h = float(re.search(r"^KernelH=([-+0-9.eE]+)", text, re.M).group(1))
+    c = dsph.constants(folder)
+    dp, depth = c["Dp"], dsph.COLUMN[1]
     seconds_file = folder / "wall_seconds.txt"
     seconds = float(seconds_file.read_text()) if seconds_file.is_file() else np.nan
     rows = []
     for suffix, where in (("", "at the face"), ("_standoff", "1.5 h off the wall")):
         probes = {"time": table["t_s"], **{s: table[s + suffix] for s in ("S1", "S2", "S3", "S4")}}
-        r = wall_impact_of(probes, 9.81, 1000.0, 0.3)
+        r = wall_impact_of(probes, dsph.GRAVITY, c["RhopZero"], depth)
         row = {"run": f"DualSPHysics DBC, dx {dp * 1000:g} mm, read {where}",
                "method": "DualSPHysics DBC", "formulation": "standard", "riemann_limiter": np.nan,
-               "alpha": 0.01, "kernel": "wendland_c2", "h_over_dx": h / dp, "dx_m": dp,
-               "H_over_dx": 0.3 / dp, "density_diffusion": 0.1,
-               **{k: r[k] for k in ("arrival", "peak", "peak_time", "plateau", "band_plateau",
-                                    "inside_share", "noise", "S2_nan_share")},
-               **{k: r["timing"][k] for k in ("arrival_early", "arrival_late", "peak_low",
-                                              "peak_high", "peak_time_median")},
-               **{f"{s}_rms": r.get(f"{s}_rms", np.nan) for s in ("S1", "S3", "S4")},
+               "alpha": dsph.PARAMETERS["Visco"], "kernel": "wendland_c2",
+               "h_over_dx": c["KernelH"] / dp, "dx_m": dp, "H_over_dx": depth / dp,
+               "density_diffusion": dsph.PARAMETERS["DensityDTvalue"], **_measured(r),
                "force_max_N_per_m": np.nan, "run_seconds": seconds,
                "ranks": int(threads) if threads else np.nan}
         rows.append((row, r))

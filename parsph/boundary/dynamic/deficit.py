@@ -103,13 +103,15 @@ def near_open_edge(walls: ParticleSet, lines, par) -> np.ndarray:
     closed = lines.closed_sides(par.wall_spacing)
     n = walls.n_owned
     out = np.zeros(n, dtype=bool)
-    for i in range(n):
-        k = int(walls.wall[i])
+    for k in range(len(lines)):
+        mine = np.flatnonzero(walls.wall[:n] == k)
         for j, edge in enumerate(lines.edges[k]):
             length = float(np.linalg.norm(edge))
-            along = float((walls.pos[i] - lines.starts[k]) @ edge) / length
-            out[i] |= (closed[k, j, 0] <= 0 and along < par.support) or \
-                (closed[k, j, 1] <= 0 and along > length - par.support)
+            along = (walls.pos[mine] - lines.starts[k]) @ edge / length
+            if closed[k, j, 0] <= 0:
+                out[mine[along < par.support]] = True
+            if closed[k, j, 1] <= 0:
+                out[mine[along > length - par.support]] = True
     return out
 
 
